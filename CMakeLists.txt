@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.20)
+project(rods VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---- Build configuration ---------------------------------------------------------------------
+# The reference build: Release, -O2, no -march=native, no fast-math, and -ffp-contract=off so
+# that no fused multiply-add changes results between compilers or machines (MODEL.md §6, the
+# determinism contract). Everything that must be bit-reproducible is built with these flags.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(RODS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RODS_FUZZ "Build libFuzzer targets (requires clang)" OFF)
+include(CTest)  # defines BUILD_TESTING (ON by default)
+
+add_library(rods_build_flags INTERFACE)
+add_library(rods::build_flags ALIAS rods_build_flags)
+target_compile_options(rods_build_flags INTERFACE
+  -ffp-contract=off -fno-fast-math
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+if(RODS_SANITIZE)
+  target_compile_options(rods_build_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(rods_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- Dependencies (Debian 12 packages, installed by deploy/setup.sh) -------------------------
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Boost 1.74 REQUIRED COMPONENTS serialization)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# ---- The build id: which source tree a binary (and a checkpoint it writes) came from --------
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE RODS_GIT_ID
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RODS_GIT_ID)
+  set(RODS_GIT_ID "unknown")
+endif()
+set(RODS_BUILD_ID "rods-${PROJECT_VERSION}-${RODS_GIT_ID}")
+
+add_subdirectory(engine)
+if(EXISTS ${CMAKE_SOURCE_DIR}/proto/CMakeLists.txt)
+  add_subdirectory(proto)
+endif()
+add_subdirectory(server)
+if(EXISTS ${CMAKE_SOURCE_DIR}/client/CMakeLists.txt)
+  add_subdirectory(client)
+endif()
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

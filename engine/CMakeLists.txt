@@ -1,0 +1,20 @@
+add_library(rods_engine
+  src/params.cpp
+  src/params_toml.cpp
+  src/rod_store.cpp
+  src/state_hash.cpp
+  src/growth_division.cpp
+  src/neighbour_list.cpp
+  src/observables.cpp
+  src/world.cpp)
+add_library(rods::engine ALIAS rods_engine)
+target_include_directories(rods_engine
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(rods_engine
+  PUBLIC OpenMP::OpenMP_CXX
+  PRIVATE rods::build_flags tomlplusplus::tomlplusplus PkgConfig::XXHASH)
+target_compile_definitions(rods_engine PUBLIC RODS_BUILD_ID="${RODS_BUILD_ID}")
+
+add_executable(rods-bench bench/rods_bench.cpp)
+target_link_libraries(rods-bench PRIVATE rods::engine rods::build_flags)

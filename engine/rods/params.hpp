@@ -1,0 +1,122 @@
+// Every parameter and switch of MODEL.md, with unit, default and allowed range, in one place.
+//
+// `Params` is a plain value. It is validated at every boundary where it enters (TOML file,
+// protocol `set`, checkpoint load) by `validate`, and the engine only ever holds validated values:
+// a change at run time builds a new Params and swaps it in at a step boundary (DESIGN.md).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace rods {
+
+// Mass model of MODEL.md §1: mass per unit length ρ_l = 1 (line), or the volume of a 3-D
+// spherocylinder of unit density, m = (π/4)(l − 1/3).
+enum class MassModel { kLine, kVolume };
+
+struct Params {
+  // Channel (MODEL.md §1). x ∈ [−Lx/2, Lx/2] between side walls, z ∈ [−Lz/2, Lz/2], open ends.
+  double Lx = 55.0;                   // channel width [d]
+  double Lz = 55.0;                   // channel length, L_z = 2L [d]
+  bool length_includes_caps = true;   // l is tip to tip (true) or the cylinder length (false)
+
+  // Growth and division (MODEL.md §2).
+  double a = 1.0;                     // mean growth rate [1/time]
+  double ell0 = 4.0;                  // mean birth length ℓ0 [d]; mean division length is 2ℓ0
+  double growth_rate_cv = 0.1;        // coefficient of variation of a_g [1]
+  double division_length_cv = 0.2;    // coefficient of variation of ℓ_m [1]
+  double division_kick = 0.0;         // half-width ε of the uniform angular kick at division [rad]
+
+  // Contacts (MODEL.md §3, §4).
+  double k_n = 2e6;                   // Hertz stiffness [mass/(d^(1/2) time²)]
+  double gamma_n = 220.0;             // normal damping [1/(time d^α)]
+  double gamma_t = 220.0;             // tangential damping [1/(time d^(1/2))]
+  double nu_cc = 0.0;                 // rod–rod Coulomb friction coefficient [1]
+  double nu_cw = 0.0;                 // rod–wall Coulomb friction coefficient [1]
+  double alpha = 0.5;                 // exponent of δ in the normal damping term [1]
+  bool growth_velocity_in_contacts = true;  // include a_g s u in the contact-point velocity
+
+  // Drag and inertia (MODEL.md §1, §5).
+  double mu = 0.1;                    // Stokes drag per unit mass [1/time]
+  bool rotational_drag = true;        // τ = −μ I ω on (true) or off
+  MassModel mass_model = MassModel::kLine;
+
+  // Integration (MODEL.md §6).
+  double dt = 2e-4;                   // time step [time]
+  double max_overlap = 0.2;           // safety bound on any overlap δ; beyond it the run stops [d]
+  double neighbour_skin = 0.5;        // Verlet-list skin (our choice, see neighbour_list.hpp) [d]
+
+  // Initial condition (MODEL.md §7).
+  std::int64_t N0 = 10;               // number of rods at t = 0
+  std::int64_t seed = 1;              // key of every random draw
+
+  // Observables (MODEL.md §8).
+  double sample_interval = 0.1;       // Δt_s between observable samples [time]
+  std::int64_t stress_grid_nx = 10;   // local stress grid cells across x
+  std::int64_t stress_grid_nz = 10;   // local stress grid cells along z
+  std::int64_t profile_bins = 55;     // bins of the velocity profile along z
+
+  // Execution: not physics. Results are bit-identical for any value.
+  std::int64_t threads = 1;           // threads of the force loop
+};
+
+// A parameter value as it crosses a boundary (TOML, protocol, journal).
+using ParamValue = std::variant<bool, std::int64_t, double, std::string>;
+
+enum class ParamType { kBool, kInt, kReal, kEnum };
+
+struct ParamSpec {
+  std::string_view name;
+  ParamType type;
+  std::string_view unit;
+  std::string_view description;
+  double min;            // allowed range, inclusive unless the flag says otherwise
+  double max;
+  bool min_exclusive;
+  bool live;             // may change while the colony runs
+  std::vector<std::string_view> choices;  // for kEnum
+};
+
+// A rejected parameter: names the key, the value and what is allowed.
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string key, std::string value, std::string allowed, std::string message)
+      : std::runtime_error(std::move(message)),
+        key_(std::move(key)), value_(std::move(value)), allowed_(std::move(allowed)) {}
+  const std::string& key() const { return key_; }
+  const std::string& value() const { return value_; }
+  const std::string& allowed() const { return allowed_; }
+
+ private:
+  std::string key_, value_, allowed_;
+};
+
+const std::vector<ParamSpec>& param_specs();
+const ParamSpec* find_param_spec(std::string_view name);
+
+// Allowed range or choices of a parameter, for messages ("(0, 0.01]", "line | volume").
+std::string allowed_text(const ParamSpec& spec);
+std::string format_param_value(const ParamValue& value);
+
+ParamValue get_param(const Params& params, std::string_view name);
+// Sets one field; converts an integer to a real where the field is real; checks the field's own
+// range. Throws ParamError naming the key, the value and the allowed range.
+void set_param(Params& params, std::string_view name, const ParamValue& value);
+
+// Checks every field and the constraints between fields. Throws ParamError.
+void validate(const Params& params);
+
+// Names of the fields that differ between two Params.
+std::vector<std::string> changed_params(const Params& before, const Params& after);
+
+// TOML: flat keys, one per parameter, named as in `param_specs()`. Unknown keys, wrong types and
+// out-of-range values are errors naming the key, the value and the allowed range.
+Params params_from_toml(std::string_view text, std::string_view source_name);
+Params params_from_toml_file(const std::string& path);
+std::string params_to_toml(const Params& params);
+
+}  // namespace rods

@@ -1,0 +1,90 @@
+// The rods as structure-of-arrays, always sorted by stable id (MODEL.md §1).
+//
+// Ids are never reused and daughters take fresh, larger ids, so appending daughters and
+// compacting out removed rods keeps the order: storage order *is* id order. Every sum over rods
+// therefore runs in a canonical order, and the state hash and checkpoints need no sort.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <tuple>
+#include <cstdint>
+#include <vector>
+
+namespace rods {
+
+// One rod by value, for building initial conditions and tests.
+struct Rod {
+  std::int64_t id = 0;
+  std::int64_t parent_id = -1;   // −1 for the initial rods
+  double x = 0, z = 0;           // centre [d]
+  double theta = 0;              // axis angle from +x towards +z [rad]
+  double vx = 0, vz = 0;         // centre velocity [d/time]
+  double omega = 0;              // angular velocity [rad/time]
+  double length = 0;             // l, tip to tip when length_includes_caps [d]
+  double growth_rate = 0;        // own a_g [1/time]
+  double division_length = 0;    // own ℓ_m [d]
+  double birth_time = 0;         // [time]
+  double fx = 0, fz = 0;         // force of the last evaluation [mass d/time²]
+  double torque = 0;             // torque of the last evaluation [mass d²/time²]
+};
+
+struct RodStore {
+  std::vector<std::int64_t> id;
+  std::vector<std::int64_t> parent_id;
+  std::vector<double> x, z;
+  std::vector<double> theta;
+  std::vector<double> vx, vz;
+  std::vector<double> omega;
+  std::vector<double> length;
+  std::vector<double> growth_rate;
+  std::vector<double> division_length;
+  std::vector<double> birth_time;
+  // The forces of the last evaluation are integrator state: velocity Verlet's first half kick
+  // of the next step uses them (MODEL.md §6), so they are saved and hashed like positions.
+  std::vector<double> fx, fz;
+  std::vector<double> torque;
+
+  std::size_t size() const { return id.size(); }
+
+  // Every column, once: resize, compaction, hash and serialization all iterate this list.
+  static constexpr auto kColumns = std::make_tuple(
+      &RodStore::id, &RodStore::parent_id, &RodStore::x, &RodStore::z, &RodStore::theta,
+      &RodStore::vx, &RodStore::vz, &RodStore::omega, &RodStore::length, &RodStore::growth_rate,
+      &RodStore::division_length, &RodStore::birth_time, &RodStore::fx, &RodStore::fz,
+      &RodStore::torque);
+
+  template <class F>
+  void for_each_column(F&& f) {
+    std::apply([&](auto... column) { (f(this->*column), ...); }, kColumns);
+  }
+  template <class F>
+  void for_each_column(F&& f) const {
+    std::apply([&](auto... column) { (f(this->*column), ...); }, kColumns);
+  }
+  // This store becomes rows[k] of src, k = 0.., followed by the rods of `extra`.
+  void gather(const RodStore& src, const std::vector<std::size_t>& rows, const RodStore& extra) {
+    std::apply(
+        [&](auto... column) {
+          ((this->*column).resize(rows.size() + extra.size()), ...);
+          auto copy = [&](auto& dst, const auto& from, const auto& more) {
+            for (std::size_t k = 0; k < rows.size(); ++k) dst[k] = from[rows[k]];
+            std::copy(more.begin(), more.end(), dst.begin() + static_cast<std::ptrdiff_t>(rows.size()));
+          };
+          (copy(this->*column, src.*column, extra.*column), ...);
+        },
+        kColumns);
+  }
+
+  void resize(std::size_t n) {
+    for_each_column([n](auto& column) { column.resize(n); });
+  }
+  void reserve(std::size_t n) {
+    for_each_column([n](auto& column) { column.reserve(n); });
+  }
+  void push_back(const Rod& r);
+  Rod get(std::size_t i) const;
+  void set(std::size_t i, const Rod& r);
+};
+
+}  // namespace rods

@@ -1,0 +1,79 @@
+// The colony and its step (MODEL.md §§1–8). One World is owned by one thread; the force loop
+// inside `step` may use several (Params::threads) and gives bit-identical results for any count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "rods/observables.hpp"
+#include "rods/params.hpp"
+#include "rods/world_state.hpp"
+
+namespace rods {
+
+// The run cannot go on: a non-finite value or an overlap beyond the safety bound (MODEL.md §6).
+// The message names the rods and the step; the state is that of the step before.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Wall-clock seconds spent per phase since construction (for the benchmark and status).
+struct PhaseTimings {
+  enum Phase { kKickDrift, kNeighbours, kForces, kDivisionOutflow, kObservables, kCount };
+  static constexpr std::array<const char*, kCount> kNames = {
+      "kick+drift+grow", "neighbours", "forces+kick", "division+outflow", "observables"};
+  std::array<double, kCount> seconds{};
+  std::int64_t steps = 0;
+  std::int64_t rod_steps = 0;
+  std::int64_t neighbour_rebuilds = 0;   // rods whose list was rebuilt
+};
+
+class World {
+ public:
+  // The initial condition of MODEL.md §7, drawn from params.seed.
+  explicit World(const Params& params);
+  // A given state (a checkpoint, or a test's arrangement). Throws std::invalid_argument when
+  // check_state fails or params do not validate.
+  World(const Params& params, WorldState state);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // One step: kick–drift–grow, neighbours, forces and second kick, division, outflow,
+  // observables when due. Throws SimulationError when the step fails; the World then refuses
+  // further steps (the last checkpoint is the state to go back to).
+  void step();
+  void run_steps(std::int64_t n);
+  // Steps while time + dt/2 < t_end, i.e. to the step boundary nearest t_end.
+  void run_until(double t_end);
+
+  const Params& params() const;
+  // Swaps in new parameters at this step boundary. Throws ParamError when they do not validate
+  // or when a parameter that cannot change at run time (ParamSpec::live == false) differs.
+  void set_params(const Params& params);
+
+  const WorldState& state() const;
+  std::uint64_t state_hash() const;
+
+  // The latest sample (taken at the end of a step where one was due).
+  const Observables& observables() const;
+  // True when the last step took a sample.
+  bool sampled_last_step() const;
+
+  const PhaseTimings& timings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Number of steps from `from` to the step boundary nearest `to` at time step dt.
+std::int64_t steps_between(double from, double to, double dt);
+
+}  // namespace rods

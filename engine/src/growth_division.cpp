@@ -1,0 +1,137 @@
+#include "growth_division.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "random_stream.hpp"
+#include "rod_shape.hpp"
+#include "rods/contact_geometry.hpp"
+
+namespace rods {
+namespace {
+
+// Redraws are rare (a_g ≤ 0 is a 10σ event at cv 0.1; ℓ_m ≤ l_birth about 0.6 %): this bound
+// only guards against degenerate parameters such as cv = 0 with ℓ0 below a birth length.
+constexpr int kMaxRedraws = 10000;
+
+}  // namespace
+
+NewbornTraits draw_newborn_traits(const Params& p, std::int64_t id, double birth_length) {
+  const auto seed = static_cast<std::uint64_t>(p.seed);
+  NewbornTraits out{};
+  RandomStream rate(seed, id, RandomPurpose::kGrowthRate);
+  out.growth_rate = 0.0;
+  for (int k = 0; k < kMaxRedraws && !(out.growth_rate > 0.0); ++k) {
+    out.growth_rate = p.a + p.growth_rate_cv * p.a * rate.normal();
+  }
+  if (!(out.growth_rate > 0.0)) out.growth_rate = p.a;
+
+  RandomStream length(seed, id, RandomPurpose::kDivisionLength);
+  const double mean = 2.0 * p.ell0;
+  const double floor = 2.0;  // ℓ_m ≥ 2d, so daughters are at least disks
+  out.division_length = 0.0;
+  bool ok = false;
+  for (int k = 0; k < kMaxRedraws && !ok; ++k) {
+    out.division_length = mean + p.division_length_cv * mean * length.normal();
+    ok = out.division_length > birth_length && out.division_length >= floor;
+  }
+  // Degenerate parameters: divide at the next step rather than loop for ever.
+  if (!ok) out.division_length = std::max(floor, std::nextafter(birth_length, 1e300));
+  return out;
+}
+
+std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first_id,
+                          double time) {
+  const bool caps = p.length_includes_caps;
+  // Daughters tile the parent: each has half its tip-to-tip extent T, centred at ±T/4. With the
+  // caps included this is MODEL.md's rule (length l/2 at ±l/4); with the caps excluded, halving
+  // the cylinder length would put both daughters' caps on top of each other at the centre.
+  const double extent = tip_to_tip(parent.length, caps);
+  const double daughter_length = caps ? 0.5 * extent : 0.5 * extent - 1.0;
+  const double offset = 0.25 * extent;
+  const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  std::array<Rod, 2> out;
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? -1.0 : 1.0;
+    Rod& d = out[static_cast<std::size_t>(k)];
+    d.id = first_id + k;
+    d.parent_id = parent.id;
+    const Vec2 arm = (side * offset) * u;
+    d.x = parent.x + arm.x;
+    d.z = parent.z + arm.z;
+    const Vec2 v = Vec2{parent.vx, parent.vz} + cross(parent.omega, arm) +
+                   (parent.growth_rate * side * offset) * u;
+    d.vx = v.x;
+    d.vz = v.z;
+    d.omega = parent.omega;
+    d.theta = parent.theta;
+    if (p.division_kick > 0.0) {
+      RandomStream kick(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionKick);
+      d.theta += p.division_kick * (2.0 * kick.uniform() - 1.0);
+    }
+    d.length = daughter_length;
+    const NewbornTraits traits = draw_newborn_traits(p, d.id, daughter_length);
+    d.growth_rate = traits.growth_rate;
+    d.division_length = traits.division_length;
+    d.birth_time = time;
+    // Velocity Verlet's next half kick needs a force: keep the parent's accelerations (F/m and
+    // τ/I) — each daughter has half the mass and an eighth of the moment of inertia. The next
+    // force evaluation replaces them; only that one half kick sees the approximation.
+    d.fx = 0.5 * parent.fx;
+    d.fz = 0.5 * parent.fz;
+    d.torque = 0.125 * parent.torque;
+  }
+  return out;
+}
+
+WorldState initial_state(const Params& p) {
+  WorldState state;
+  const auto n0 = static_cast<std::size_t>(p.N0);
+  state.rods.reserve(n0);
+  const double x_band = 0.5 * p.Lx - p.ell0;
+  const double z_band = 0.25 * p.Lz;  // |z| < L/2 with L = Lz/2
+  constexpr int kMaxAttempts = 100000;
+  std::vector<Segment> placed;
+  for (std::size_t k = 0; k < n0; ++k) {
+    const auto id = static_cast<std::int64_t>(k);
+    RandomStream draw(static_cast<std::uint64_t>(p.seed), id, RandomPurpose::kPlacement);
+    bool ok = false;
+    Rod r;
+    for (int attempt = 0; attempt < kMaxAttempts && !ok; ++attempt) {
+      r.id = id;
+      r.parent_id = -1;
+      r.x = x_band * (2.0 * draw.uniform() - 1.0);
+      r.z = z_band * (2.0 * draw.uniform() - 1.0);
+      r.theta = std::numbers::pi * (draw.uniform() - 0.5);
+      r.length = p.ell0 * (1.0 + draw.uniform());
+      const Segment s{{r.x, r.z},
+                      {std::cos(r.theta), std::sin(r.theta)},
+                      half_length(r.length, p.length_includes_caps)};
+      ok = true;
+      for (const Segment& other : placed) {
+        if (closest_points(s, other).distance2 < 1.0) {
+          ok = false;
+          break;
+        }
+      }
+      if (ok) placed.push_back(s);
+    }
+    if (!ok) {
+      throw std::runtime_error("cannot place " + std::to_string(p.N0) +
+                               " non-overlapping rods in the initial band |x| < Lx/2 - ell0, "
+                               "|z| < Lz/4: decrease N0 or ell0, or enlarge the channel");
+    }
+    const NewbornTraits traits = draw_newborn_traits(p, id, r.length);
+    r.growth_rate = traits.growth_rate;
+    r.division_length = traits.division_length;
+    r.birth_time = 0.0;
+    state.rods.push_back(r);
+  }
+  state.next_id = p.N0;
+  state.next_sample_index = 1;  // samples at Δt_s, 2Δt_s, …: the first needs a force evaluation
+  return state;
+}
+
+}  // namespace rods

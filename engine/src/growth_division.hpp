@@ -1,0 +1,32 @@
+// Growth and division (MODEL.md §2) and the initial condition (§7).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "rods/params.hpp"
+#include "rods/rod_store.hpp"
+#include "rods/world_state.hpp"
+
+namespace rods {
+
+struct NewbornTraits {
+  double growth_rate;       // a_g ~ N(a, (cv_a a)²), redrawn until > 0
+  double division_length;   // ℓ_m ~ N(2ℓ0, (cv_ℓ 2ℓ0)²), redrawn until > l_birth and ≥ 2d
+};
+
+// The draws of a rod born with length birth_length, keyed by its id.
+NewbornTraits draw_newborn_traits(const Params& params, std::int64_t id, double birth_length);
+
+// Two collinear daughters tiling the parent's tip-to-tip extent, each with the parent's material
+// velocity at its centre: v± = v + ω×(±Δ u) ± a_g Δ u, Δ the centre offset. They take ids
+// first_id and first_id + 1. Total length, mass and momentum are conserved (with caps included;
+// with caps excluded the tip-to-tip extent is what is conserved, see the .cpp).
+std::array<Rod, 2> divide(const Rod& parent, const Params& params, std::int64_t first_id,
+                          double time);
+
+// N0 non-overlapping rods: centres uniform in |x| < Lx/2 − ℓ0, |z| < Lz/4, θ uniform, l uniform
+// in [ℓ0, 2ℓ0), at rest. Throws std::runtime_error when N0 rods cannot be placed.
+WorldState initial_state(const Params& params);
+
+}  // namespace rods

@@ -1,0 +1,60 @@
+// Verlet neighbour lists with a skin and per-rod partial rebuilds.
+//
+// Contract: at every force evaluation, each pair of rods whose axes are closer than d is listed
+// (in both rods' lists, sorted by index = id order). Lists may hold extra pairs; forces do not
+// depend on them, so a list rebuilt after a restart gives the same trajectory bit for bit.
+//
+// Why partial rebuilds: in the channel the flow is v_z ≈ a z, so rods near the open ends move
+// ~a L per time unit while the middle barely moves. A global rebuild when the fastest rod has
+// moved skin/2 would rebuild everything every few steps at large L. Instead each rod i keeps a
+// bound D_i on how far any point of its axis has moved since its own list was built
+// (Σ |Δr| + h|Δθ| + |Δh| over steps). A pair (i, j) not listed was at distance ≥ d + skin when
+// last examined (the later of the two rebuilds); since then each moved at most skin/2, so it is
+// still at distance ≥ d. Rod i is rebuilt when D_i reaches skin/2, and its new list is merged
+// symmetrically into its partners' lists. Daughters inherit their parent's list and bound: their
+// axes lie inside the parent's axis.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rods/contact_law.hpp"
+
+namespace rods {
+
+class NeighbourList {
+ public:
+  // Rebuilds every list from scratch (start, load, or many rods due).
+  void rebuild_all(const std::vector<ContactBody>& bodies, double skin, int threads);
+  // Adds this step's motion bound of rod i.
+  void add_motion(std::size_t i, double bound) { motion_bound_[i] += bound; }
+  // Rebuilds the lists of the rods whose bound has reached skin/2. Returns how many.
+  std::size_t update(const std::vector<ContactBody>& bodies, double skin, int threads);
+
+  // After division and removal: old index → new index (−1 removed); divided old index → its
+  // daughters' new indices (−1 if a daughter left at once). New size n_new.
+  void remap(const std::vector<std::int32_t>& new_index,
+             const std::vector<std::int32_t>& first_daughter,
+             const std::vector<std::int32_t>& second_daughter, std::size_t n_new);
+
+  std::size_t size() const { return count_.size(); }
+  const std::int32_t* partners(std::size_t i) const { return &partners_[i * capacity_]; }
+  std::int32_t partner_count(std::size_t i) const { return count_[i]; }
+  std::size_t capacity() const { return capacity_; }
+  double motion_bound(std::size_t i) const { return motion_bound_[i]; }
+
+ private:
+  struct Grid;
+  void find_partners(const std::vector<ContactBody>& bodies, const Grid& grid, std::size_t i,
+                     double cutoff, std::vector<std::int32_t>& out) const;
+  void ensure_capacity(std::size_t needed);
+  void insert_partner(std::size_t i, std::int32_t j);
+  void erase_partner(std::size_t i, std::int32_t j);
+
+  std::size_t capacity_ = 16;
+  std::vector<std::int32_t> partners_;   // size × capacity_, row i sorted ascending
+  std::vector<std::int32_t> count_;
+  std::vector<double> motion_bound_;     // D_i [d]
+};
+
+}  // namespace rods

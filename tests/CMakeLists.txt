@@ -1,0 +1,28 @@
+# Test suites, one folder per area. Labels: `unit` (fast), `physics` (MODEL.md §10 checks that
+# need a filled channel; slower), `e2e` (through the real binaries). CI runs all of them.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# rods_add_gtest(NAME name SOURCES ... [LABELS ...] [LIBS ...] [TIMEOUT s])
+function(rods_add_gtest)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LABELS;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main rods::build_flags ${T_LIBS})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(area engine physics checkpoint proto server e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_SOURCE_DIR}/analysis/tests)
+  add_test(NAME analysis_python
+    COMMAND /usr/bin/python3 -m unittest discover -s analysis/tests -t analysis
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(analysis_python PROPERTIES LABELS unit TIMEOUT 300)
+endif()
