@@ -27,12 +27,14 @@ struct ClosestPoints {
   bool parallel = false;  // the near-parallel branch was taken
 };
 
-// Axes closer to parallel than this (sin²φ below it) take the near-parallel branch. Why so
-// small: for side-by-side rods at angle φ the true closest points jump to an end, and the two
-// branches differ in distance by about φ·(overlap length); overlaps are ~1e-3 d, so φ must be far
-// below 1e-3/10 for the switch not to be felt. 1e-12 (φ < 1e-6 rad) keeps the jump under 1e-5 of
-// a typical overlap, while exactly parallel daughters and initial rods always take the branch.
-inline constexpr double kParallelSin2 = 1e-12;
+// Axes closer to parallel than this (sin²φ below it) take the near-parallel branch, where the
+// closest points are not unique. Why so small: for rods at a small angle φ the exact closest
+// points sit at an end of the overlap, and the midpoint rule differs in distance by about
+// φ·(overlap length)/2; with φ < 1e-12 that is < 1e-11 d, below check 1's 1e-10 tolerance and
+// ~1e-8 of a typical overlap, while exactly parallel pairs (daughters, aligned rods) always take
+// the branch. sin²φ is computed as (u_a×u_b)², which keeps full relative precision however
+// small φ is (1 − (u_a·u_b)² would cancel to zero below φ ≈ 1e-8).
+inline constexpr double kParallelSin2 = 1e-24;
 
 inline double clamp_to(double v, double h) { return std::min(std::max(v, -h), h); }
 
@@ -53,7 +55,8 @@ inline ClosestPoints closest_points(const Segment& a, const Segment& b) {
   } else if (hb == 0.0) {
     s = clamp_to(-C, ha);
   } else {
-    const double denom = 1.0 - B * B;  // sin²φ
+    const double sine = cross(a.axis, b.axis);
+    const double denom = sine * sine;  // sin²φ
     if (denom > kParallelSin2) {
       s = clamp_to((B * F - C) / denom, ha);
       t = s * B + F;

@@ -53,6 +53,11 @@ class World {
   // Steps while time + dt/2 < t_end, i.e. to the step boundary nearest t_end.
   void run_until(double t_end);
 
+  // Sets the stored forces to F(x, v) of the current state. A state built by hand with non-zero
+  // velocities or overlaps needs this before its first step (velocity Verlet's first half kick
+  // uses the stored forces); the initial condition and checkpoints already carry theirs.
+  void evaluate_forces();
+
   const Params& params() const;
   // Swaps in new parameters at this step boundary. Throws ParamError when they do not validate
   // or when a parameter that cannot change at run time (ParamSpec::live == false) differs.

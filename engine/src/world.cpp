@@ -118,7 +118,7 @@ struct World::Impl {
 
   // Phase 3: every rod sums its own contacts in ascending partner id, each pair evaluated with
   // the lower id first so both sides see the same bits; walls; drag; second half kick.
-  void forces_and_kick(bool record_virial) {
+  void forces_and_kick(bool record_virial, bool kick = true) {
     RodStore& r = state.rods;
     const std::size_t n = r.size();
     const double half = 0.5 * params.dt;
@@ -178,9 +178,11 @@ struct World::Impl {
       r.fx[i] = force.x;
       r.fz[i] = force.z;
       r.torque[i] = torque;
-      r.vx[i] += half * force.x / bi.mass;
-      r.vz[i] += half * force.z / bi.mass;
-      r.omega[i] += half * torque / inertia;
+      if (kick) {
+        r.vx[i] += half * force.x / bi.mass;
+        r.vz[i] += half * force.z / bi.mass;
+        r.omega[i] += half * torque / inertia;
+      }
       if (!std::isfinite(r.vx[i]) || !std::isfinite(r.vz[i]) || !std::isfinite(r.omega[i]) ||
           !std::isfinite(r.x[i]) || !std::isfinite(r.z[i]) || !std::isfinite(r.theta[i])) {
         non_finite += 1;
@@ -378,6 +380,11 @@ void World::run_steps(std::int64_t n) {
 }
 void World::run_until(double t_end) {
   while (impl_->state.time + 0.5 * impl_->params.dt < t_end) impl_->step();
+}
+
+void World::evaluate_forces() {
+  impl_->fill_bodies_at_rest_state();
+  impl_->forces_and_kick(/*record_virial=*/false, /*kick=*/false);
 }
 
 const Params& World::params() const { return impl_->params; }

@@ -1,0 +1,175 @@
+// MODEL.md §2 and §10 check 4 (division part): daughters tile the parent and conserve length,
+// mass and momentum; draws respect their constraints and distributions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "growth_division.hpp"
+#include "rod_shape.hpp"
+#include "rods/contact_geometry.hpp"
+
+namespace rods {
+namespace {
+
+Rod moving_parent() {
+  Rod p;
+  p.id = 7;
+  p.x = 1.5;
+  p.z = -2.0;
+  p.theta = 0.7;
+  p.vx = 0.3;
+  p.vz = -1.2;
+  p.omega = 0.9;
+  p.length = 8.2;
+  p.growth_rate = 1.1;
+  p.division_length = 8.1;
+  p.fx = 10.0;
+  p.fz = -4.0;
+  p.torque = 2.0;
+  return p;
+}
+
+TEST(Division, DaughtersTileTheParentAndConserveLengthMassMomentum) {
+  const Params params;
+  const Rod parent = moving_parent();
+  const auto kids = divide(parent, params, 100, 3.5);
+  const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  EXPECT_EQ(kids[0].id, 100);
+  EXPECT_EQ(kids[1].id, 101);
+  EXPECT_DOUBLE_EQ(kids[0].length + kids[1].length, parent.length);
+  EXPECT_DOUBLE_EQ(rod_mass(kids[0].length, params) + rod_mass(kids[1].length, params),
+                   rod_mass(parent.length, params));
+  for (const Rod& k : kids) {
+    EXPECT_EQ(k.parent_id, parent.id);
+    EXPECT_EQ(k.theta, parent.theta);
+    EXPECT_EQ(k.omega, parent.omega);
+    EXPECT_EQ(k.birth_time, 3.5);
+    EXPECT_DOUBLE_EQ(k.length, 0.5 * parent.length);
+  }
+  // Tiling: the daughters' tips coincide with the parent's tips and with each other at r.
+  const double half = 0.5 * parent.length;
+  const Vec2 r{parent.x, parent.z};
+  const Vec2 c0{kids[0].x, kids[0].z}, c1{kids[1].x, kids[1].z};
+  EXPECT_NEAR(norm2(c0 - (0.5 * kids[0].length) * u - (r - half * u)), 0.0, 1e-24);
+  EXPECT_NEAR(norm2(c0 + (0.5 * kids[0].length) * u - r), 0.0, 1e-24);
+  EXPECT_NEAR(norm2(c1 - (0.5 * kids[1].length) * u - r), 0.0, 1e-24);
+  EXPECT_NEAR(norm2(c1 + (0.5 * kids[1].length) * u - (r + half * u)), 0.0, 1e-24);
+  // Momentum: m/2 (v₋ + v₊) = m v.
+  EXPECT_NEAR(0.5 * (kids[0].vx + kids[1].vx), parent.vx, 1e-15);
+  EXPECT_NEAR(0.5 * (kids[0].vz + kids[1].vz), parent.vz, 1e-15);
+  // Each daughter moves with the parent's material point at its centre: v + ω×Δ ± a_g Δ.
+  const Vec2 arm = (0.25 * parent.length) * u;
+  const Vec2 expected = Vec2{parent.vx, parent.vz} + cross(parent.omega, arm) +
+                        (parent.growth_rate * 0.25 * parent.length) * u;
+  EXPECT_NEAR(kids[1].vx, expected.x, 1e-14);
+  EXPECT_NEAR(kids[1].vz, expected.z, 1e-14);
+  // Accelerations carried over for the next half kick.
+  EXPECT_DOUBLE_EQ(kids[0].fx / rod_mass(kids[0].length, params), parent.fx / rod_mass(parent.length, params));
+}
+
+TEST(Division, DaughtersTouchButDoNotOverlap) {
+  const Params params;
+  const auto kids = divide(moving_parent(), params, 0, 0.0);
+  auto seg = [&](const Rod& r) {
+    return Segment{{r.x, r.z}, {std::cos(r.theta), std::sin(r.theta)}, half_length(r.length, true)};
+  };
+  EXPECT_NEAR(std::sqrt(closest_points(seg(kids[0]), seg(kids[1])).distance2), 1.0, 1e-12);
+}
+
+TEST(Division, CapsExcludedConventionTilesTipToTip) {
+  Params params;
+  params.length_includes_caps = false;
+  Rod parent = moving_parent();
+  const auto kids = divide(parent, params, 0, 0.0);
+  // Cylinder lengths: parent extent l + 1 splits into two extents (l + 1)/2.
+  EXPECT_DOUBLE_EQ(tip_to_tip(kids[0].length, false) + tip_to_tip(kids[1].length, false),
+                   tip_to_tip(parent.length, false));
+}
+
+TEST(Division, KickIsBoundedAndKeyedByDaughterId) {
+  Params params;
+  params.division_kick = 0.05;
+  const Rod parent = moving_parent();
+  const auto a = divide(parent, params, 40, 0.0);
+  const auto b = divide(parent, params, 40, 0.0);
+  EXPECT_EQ(a[0].theta, b[0].theta);
+  EXPECT_NE(a[0].theta, a[1].theta);
+  for (const Rod& k : a) EXPECT_LE(std::fabs(k.theta - parent.theta), 0.05);
+}
+
+TEST(NewbornTraits, ConstraintsAndMomentsOfTheDraws) {
+  // n = 20000 rods: the sample mean of a_g has σ = 0.1/√n = 7e-4 and its cv ~0.5 %; ℓ_m is
+  // truncated below at l_birth = 4 (≈0.6 % of N(8, 1.6²) below it... well below its mean), so
+  // its mean shifts by < 0.01. Tolerances are ~5σ.
+  const Params params;
+  const int n = 20000;
+  double sa = 0, sa2 = 0, sl = 0, sl2 = 0;
+  for (int id = 0; id < n; ++id) {
+    const NewbornTraits t = draw_newborn_traits(params, id, 4.0);
+    ASSERT_GT(t.growth_rate, 0.0);
+    ASSERT_GT(t.division_length, 4.0);
+    ASSERT_GE(t.division_length, 2.0);
+    sa += t.growth_rate;
+    sa2 += t.growth_rate * t.growth_rate;
+    sl += t.division_length;
+    sl2 += t.division_length * t.division_length;
+  }
+  const double ma = sa / n, ml = sl / n;
+  EXPECT_NEAR(ma, 1.0, 4e-3);
+  EXPECT_NEAR(std::sqrt(sa2 / n - ma * ma) / ma, 0.1, 5e-3);
+  EXPECT_NEAR(ml, 8.0, 0.06);
+  EXPECT_NEAR(std::sqrt(sl2 / n - ml * ml) / ml, 0.2, 0.01);
+}
+
+TEST(NewbornTraits, RedrawsUntilDivisionLengthExceedsBirthLength) {
+  // A large birth length forces many redraws: every draw must still satisfy ℓ_m > l_birth.
+  const Params params;
+  for (int id = 0; id < 2000; ++id) {
+    EXPECT_GT(draw_newborn_traits(params, id, 10.0).division_length, 10.0);
+  }
+}
+
+TEST(InitialState, RodsAreInTheBandAtRestAndDoNotOverlap) {
+  Params params;
+  params.N0 = 40;
+  const WorldState s = initial_state(params);
+  ASSERT_EQ(s.rods.size(), 40u);
+  EXPECT_EQ(s.next_id, 40);
+  for (std::size_t i = 0; i < s.rods.size(); ++i) {
+    EXPECT_EQ(s.rods.id[i], static_cast<std::int64_t>(i));
+    EXPECT_LT(std::fabs(s.rods.x[i]), 0.5 * params.Lx - params.ell0);
+    EXPECT_LT(std::fabs(s.rods.z[i]), 0.25 * params.Lz);
+    EXPECT_GE(s.rods.length[i], params.ell0);
+    EXPECT_LT(s.rods.length[i], 2 * params.ell0);
+    EXPECT_EQ(s.rods.vx[i], 0.0);
+    EXPECT_GT(s.rods.division_length[i], s.rods.length[i]);
+    for (std::size_t j = 0; j < i; ++j) {
+      auto seg = [&](std::size_t k) {
+        return Segment{{s.rods.x[k], s.rods.z[k]},
+                       {std::cos(s.rods.theta[k]), std::sin(s.rods.theta[k])},
+                       half_length(s.rods.length[k], true)};
+      };
+      EXPECT_GE(closest_points(seg(i), seg(j)).distance2, 1.0);
+    }
+  }
+  EXPECT_EQ(state_hash(s), state_hash(initial_state(params)));  // same seed, same colony
+  params.seed = 2;
+  EXPECT_NE(state_hash(s), state_hash(initial_state(params)));
+}
+
+TEST(InitialState, TooManyRodsIsAClearError) {
+  Params params;
+  params.Lx = 10;
+  params.Lz = 10;
+  params.ell0 = 3;
+  params.N0 = 500;
+  try {
+    initial_state(params);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("decrease N0"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace rods

@@ -1,0 +1,118 @@
+// The parameter table: defaults of the engine issue, TOML loading and its errors.
+#include <gtest/gtest.h>
+
+#include "rods/params.hpp"
+
+namespace rods {
+namespace {
+
+TEST(Params, DefaultsAreTheModelDefaults) {
+  const Params p;
+  EXPECT_EQ(p.ell0, 4.0);
+  EXPECT_EQ(p.a, 1.0);
+  EXPECT_EQ(p.mu, 0.1);
+  EXPECT_EQ(p.nu_cc, 0.0);
+  EXPECT_EQ(p.nu_cw, 0.0);
+  EXPECT_EQ(p.Lx, 55.0);
+  EXPECT_EQ(p.Lz, 55.0);
+  EXPECT_EQ(p.k_n, 2e6);
+  EXPECT_EQ(p.gamma_n, 220.0);
+  EXPECT_EQ(p.gamma_t, 220.0);
+  EXPECT_EQ(p.alpha, 0.5);
+  EXPECT_EQ(p.dt, 2e-4);
+  EXPECT_EQ(p.N0, 10);
+  EXPECT_EQ(p.seed, 1);
+  EXPECT_EQ(p.sample_interval, 0.1);
+  EXPECT_EQ(p.stress_grid_nx, 10);
+  EXPECT_EQ(p.stress_grid_nz, 10);
+  EXPECT_TRUE(p.length_includes_caps);
+  EXPECT_TRUE(p.growth_velocity_in_contacts);
+  EXPECT_NO_THROW(validate(p));
+}
+
+TEST(Params, EveryParameterHasAUniqueNameAndRoundTripsThroughGetAndSet) {
+  const Params defaults;
+  for (const ParamSpec& spec : param_specs()) {
+    EXPECT_EQ(find_param_spec(spec.name), &spec) << spec.name;
+    Params p;
+    set_param(p, spec.name, get_param(defaults, spec.name));
+    EXPECT_EQ(get_param(p, spec.name), get_param(defaults, spec.name)) << spec.name;
+  }
+}
+
+TEST(Params, TomlLoadsValuesAndConvertsIntegersForRealFields) {
+  const Params p = params_from_toml("mu = 0.45\nell0 = 3\nseed = 42\nrotational_drag = false\n"
+                                    "mass_model = \"volume\"\n", "test.toml");
+  EXPECT_EQ(p.mu, 0.45);
+  EXPECT_EQ(p.ell0, 3.0);
+  EXPECT_EQ(p.seed, 42);
+  EXPECT_FALSE(p.rotational_drag);
+  EXPECT_EQ(p.mass_model, MassModel::kVolume);
+  EXPECT_EQ(p.Lx, 55.0);  // untouched keys keep their defaults
+}
+
+TEST(Params, TomlRoundTrip) {
+  Params p;
+  p.mu = 0.37;
+  p.dt = 1e-4;
+  p.division_kick = 0.01;
+  p.seed = 987654321;
+  p.mass_model = MassModel::kVolume;
+  const Params q = params_from_toml(params_to_toml(p), "roundtrip");
+  EXPECT_TRUE(changed_params(p, q).empty());
+}
+
+std::string error_of(const std::string& toml) {
+  try {
+    params_from_toml(toml, "bad.toml");
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Params, UnknownKeyIsNamedWithTheKnownKeys) {
+  const std::string msg = error_of("muu = 0.2\n");
+  EXPECT_NE(msg.find("bad.toml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'muu'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("mu,"), std::string::npos) << msg;
+}
+
+TEST(Params, WrongTypeNamesKeyValueAndAllowed) {
+  const std::string msg = error_of("mu = \"fast\"\n");
+  EXPECT_NE(msg.find("'mu'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("fast"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[0, 10000]"), std::string::npos) << msg;
+  EXPECT_NE(error_of("N0 = 2.5\n").find("integer"), std::string::npos);
+  EXPECT_NE(error_of("rotational_drag = 1\n").find("true | false"), std::string::npos);
+  EXPECT_NE(error_of("mu = [1, 2]\n").find("'mu'"), std::string::npos);
+}
+
+TEST(Params, OutOfRangeNamesKeyValueAndRange) {
+  const std::string msg = error_of("dt = 0.5\n");
+  EXPECT_NE(msg.find("'dt' = 0.5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(0, 0.01]"), std::string::npos) << msg;
+  EXPECT_NE(error_of("mu = -0.1\n").find("out of range"), std::string::npos);
+  EXPECT_NE(error_of("mass_model = \"cube\"\n").find("line | volume"), std::string::npos);
+  EXPECT_NE(error_of("ell0 = 40\n").find("Lx/2"), std::string::npos);
+  EXPECT_NE(error_of("sample_interval = 1e-5\n").find("dt"), std::string::npos);
+  EXPECT_NE(error_of("mu = nan\n").find("'mu'"), std::string::npos);
+}
+
+TEST(Params, SyntaxErrorNamesTheLine) {
+  const std::string msg = error_of("mu = 0.1\nell0 = = 4\n");
+  EXPECT_NE(msg.find("bad.toml:2"), std::string::npos) << msg;
+}
+
+TEST(Params, OnlyModelChoicesAreFrozenAtRunTime) {
+  for (const char* frozen : {"Lx", "Lz", "N0", "seed", "length_includes_caps", "mass_model"}) {
+    ASSERT_NE(find_param_spec(frozen), nullptr);
+    EXPECT_FALSE(find_param_spec(frozen)->live) << frozen;
+  }
+  for (const char* live : {"mu", "nu_cc", "nu_cw", "a", "ell0", "dt", "gamma_n", "threads"}) {
+    EXPECT_TRUE(find_param_spec(live)->live) << live;
+  }
+}
+
+}  // namespace
+}  // namespace rods
