@@ -1,0 +1,1 @@
+"""Tests of rods_analysis on synthetic data with known answers."""
