@@ -15,7 +15,9 @@ function(rods_add_gtest)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area engine physics checkpoint proto server e2e)
+set(RODS_TEST_AREAS engine physics checkpoint proto server e2e CACHE STRING
+  "test folders to build (a subset speeds up work on one area)")
+foreach(area ${RODS_TEST_AREAS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

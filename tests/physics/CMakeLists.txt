@@ -1,0 +1,6 @@
+rods_add_gtest(NAME physics_contact_tests
+  SOURCES collision_test.cpp conservation_test.cpp
+  LABELS physics LIBS rods::engine TIMEOUT 600)
+rods_add_gtest(NAME physics_channel_tests
+  SOURCES channel_test.cpp determinism_test.cpp
+  LABELS physics LIBS rods::engine TIMEOUT 900)

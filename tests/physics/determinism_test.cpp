@@ -1,0 +1,90 @@
+// MODEL.md §10 checks 9 and 10 (thread half): same trajectory for any thread count; dt
+// convergence of the time averages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/block_average.hpp"
+#include "../support/test_world.hpp"
+
+namespace rods {
+namespace {
+
+// A small channel that fills by t ≈ 6, with divisions and exits, and a μ change mid-run.
+std::uint64_t steered_run_hash(std::int64_t threads) {
+  Params p;
+  p.Lx = 30;
+  p.Lz = 30;
+  p.threads = threads;
+  World w(p);
+  w.run_until(7.0);
+  Params next = w.params();
+  next.mu = 0.45;
+  w.set_params(next);
+  w.run_until(10.0);
+  EXPECT_GT(w.state().exits_low + w.state().exits_high, 100);
+  EXPECT_GT(w.state().divisions, 100);
+  return w.state_hash();
+}
+
+TEST(Determinism, SameStateHashForOneTwoAndThreeThreads) {
+  const std::uint64_t one = steered_run_hash(1);
+  EXPECT_EQ(steered_run_hash(2), one);
+  EXPECT_EQ(steered_run_hash(3), one);
+}
+
+TEST(Determinism, DifferentSeedsGiveDifferentRuns) {
+  Params p;
+  p.Lx = 30;
+  p.Lz = 30;
+  World a(p);
+  p.seed = 2;
+  World b(p);
+  a.run_until(1.0);
+  b.run_until(1.0);
+  EXPECT_NE(a.state_hash(), b.state_hash());
+}
+
+struct Averages {
+  testing::MeanError q, sigma_zz, sigma_xx;
+};
+
+Averages averages_at(double dt) {
+  Params p;
+  p.Lx = 30;
+  p.Lz = 30;
+  p.dt = dt;
+  World w(p);
+  w.run_until(8.0);
+  std::vector<double> q, zz, xx;
+  while (w.state().time + 0.5 * dt < 38.0) {
+    w.step();
+    if (!w.sampled_last_step()) continue;
+    q.push_back(w.observables().Q);
+    zz.push_back(w.observables().sigma_paper.zz);
+    xx.push_back(w.observables().sigma_paper.xx);
+  }
+  return {testing::block_average(q), testing::block_average(zz), testing::block_average(xx)};
+}
+
+TEST(DtConvergence, HalvingDtChangesTimeAveragesByLessThanTheirErrors) {
+  // The trajectories decorrelate (the dynamics is chaotic), so the averages are compared
+  // statistically: the difference must lie within 3 combined standard errors.
+  const Averages coarse = averages_at(2e-4);
+  const Averages fine = averages_at(1e-4);
+  auto within = [](const testing::MeanError& a, const testing::MeanError& b) {
+    return std::fabs(a.mean - b.mean) <= 3 * std::hypot(a.error, b.error);
+  };
+  EXPECT_TRUE(within(coarse.q, fine.q)) << coarse.q.mean << "±" << coarse.q.error << " vs "
+                                        << fine.q.mean << "±" << fine.q.error;
+  EXPECT_TRUE(within(coarse.sigma_zz, fine.sigma_zz))
+      << coarse.sigma_zz.mean << "±" << coarse.sigma_zz.error << " vs " << fine.sigma_zz.mean
+      << "±" << fine.sigma_zz.error;
+  EXPECT_TRUE(within(coarse.sigma_xx, fine.sigma_xx))
+      << coarse.sigma_xx.mean << "±" << coarse.sigma_xx.error << " vs " << fine.sigma_xx.mean
+      << "±" << fine.sigma_xx.error;
+  EXPECT_GT(coarse.sigma_zz.error, 0.0);
+}
+
+}  // namespace
+}  // namespace rods
