@@ -6,14 +6,16 @@ add_library(rods_engine
   src/growth_division.cpp
   src/neighbour_list.cpp
   src/observables.cpp
-  src/world.cpp)
+  src/world.cpp
+  src/checkpoint.cpp
+  src/checkpoint_store.cpp)
 add_library(rods::engine ALIAS rods_engine)
 target_include_directories(rods_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(rods_engine
   PUBLIC OpenMP::OpenMP_CXX
-  PRIVATE rods::build_flags tomlplusplus::tomlplusplus PkgConfig::XXHASH)
+  PRIVATE rods::build_flags tomlplusplus::tomlplusplus PkgConfig::XXHASH Boost::serialization)
 target_compile_definitions(rods_engine PUBLIC RODS_BUILD_ID="${RODS_BUILD_ID}")
 
 add_executable(rods-bench bench/rods_bench.cpp)

@@ -2,11 +2,17 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <limits>
+
+#include "exit_codes.hpp"
+#include "signals.hpp"
 
 namespace rods::server {
 namespace {
+
+using clock = std::chrono::steady_clock;
 
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -16,46 +22,125 @@ std::string format_duration(double seconds) {
   return fmt::format("{}s", s);
 }
 
+// The first autosave time after the boundary at `time`: autosaves fall on multiples of the
+// interval, so a restarted run keeps the same rhythm.
+double next_autosave_after(double time, double dt, double every) {
+  if (!(every > 0)) return std::numeric_limits<double>::infinity();
+  return (std::floor((time + 0.5 * dt) / every) + 1.0) * every;
+}
+
 }  // namespace
 
-int run_batch(World& world, const BatchOptions& options, std::ostream& result_out) {
-  using clock = std::chrono::steady_clock;
+int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
   const auto start = clock::now();
   auto last_report = start;
   const double t_start = world.state().time;
   std::int64_t rod_steps_at_report = world.timings().rod_steps;
-  const double dt = world.params().dt;
+  double next_autosave =
+      next_autosave_after(world.state().time, world.params().dt, options.autosave_every);
+
+  // A copy of the state at this boundary goes to the writer; the run goes on at once.
+  auto checkpoint = [&](const char* reason) {
+    if (options.autosaver == nullptr) {
+      spdlog::warn("no --data-dir: {} checkpoint at step {} skipped", reason, world.state().step);
+      return;
+    }
+    Checkpoint ckpt = make_checkpoint(world);
+    ckpt.extensions[kScheduleExtension] = encode_schedule(options.schedule);
+    options.autosaver->submit(std::move(ckpt), reason);
+  };
+  // The final checkpoint of this process, written before it exits.
+  auto final_checkpoint = [&](const char* reason) -> bool {
+    if (options.autosaver == nullptr) return true;
+    checkpoint(reason);
+    return options.autosaver->wait_idle();
+  };
+
+  enum class End { kDone, kSignal, kWalltime } end = End::kDone;
   try {
-    while (world.state().time + 0.5 * world.params().dt < options.until) {
+    for (;;) {
+      const WorldState& s = world.state();
+      const double dt = world.params().dt;
+      if (s.time + 0.5 * dt >= options.until) break;
+      apply_due_changes(world, options.schedule);
+      if (stop_signal() != 0) {
+        end = End::kSignal;
+        break;
+      }
+      if (options.stop_after_s > 0 && (s.step & 63) == 0 &&
+          std::chrono::duration<double>(clock::now() - options.started).count() >=
+              options.stop_after_s) {
+        end = End::kWalltime;
+        break;
+      }
+      if (take_checkpoint_request()) checkpoint("SIGUSR1");
+      if (s.time + 0.5 * dt >= next_autosave) {
+        checkpoint("autosave");
+        next_autosave = next_autosave_after(s.time, dt, options.autosave_every);
+      }
+
       world.step();
+
       if ((world.state().step & 63) != 0) continue;
       const auto now = clock::now();
       const double since = std::chrono::duration<double>(now - last_report).count();
       if (since < options.progress_every_s) continue;
       const Observables& o = world.observables();
-      const WorldState& s = world.state();
       const double elapsed = std::chrono::duration<double>(now - start).count();
-      const double done = s.time - t_start;
-      const double eta = done > 0 ? elapsed * (options.until - s.time) / done : -1.0;
+      const double done = world.state().time - t_start;
+      const double eta = done > 0 ? elapsed * (options.until - world.state().time) / done : -1.0;
       const double rate =
           static_cast<double>(world.timings().rod_steps - rod_steps_at_report) / since;
       spdlog::info("t={:.3f}/{:g} N={} Q={:.3f} <Px>={:.4g} <Pz>={:.4g} rod-steps/s={:.3g} ETA {}",
-                   s.time, options.until, s.rods.size(), o.Q, o.pressure_x, o.pressure_z, rate,
-                   format_duration(eta));
+                   world.state().time, options.until, world.state().rods.size(), o.Q,
+                   o.pressure_x, o.pressure_z, rate, format_duration(eta));
       last_report = now;
       rod_steps_at_report = world.timings().rod_steps;
     }
   } catch (const SimulationError& err) {
-    spdlog::error("simulation stopped: {}", err.what());
+    if (options.autosaver != nullptr) options.autosaver->wait_idle();
+    spdlog::error("simulation stopped: {}; the last checkpoint stays valid", err.what());
     result_out << "state_hash=" << hash_hex(world.state_hash()) << std::endl;
-    return 70;
+    return kExitSoftware;
+  } catch (const ParamError& err) {
+    if (options.autosaver != nullptr) options.autosaver->wait_idle();
+    spdlog::error("scheduled change rejected at step {}: {}", world.state().step, err.what());
+    return kExitConfig;
   }
-  (void)dt;
+
+  const WorldState& s = world.state();
   const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
-  spdlog::info("reached t={:.6g} at step {} with {} rods in {}", world.state().time,
-               world.state().step, world.state().rods.size(), format_duration(elapsed));
+  switch (end) {
+    case End::kSignal: {
+      const int signo = stop_signal();
+      spdlog::info("{} at step {} t={:.6g}: writing a checkpoint, then exiting",
+                   signo == SIGINT ? "SIGINT" : "SIGTERM", s.step, s.time);
+      if (!final_checkpoint(signo == SIGINT ? "SIGINT" : "SIGTERM")) return kExitCantCreate;
+      spdlog::info("stopped at step {} t={:.6g} with {} rods after {}; state hash {}; resume with "
+                   "--restart auto", s.step, s.time, s.rods.size(), format_duration(elapsed),
+                   hash_hex(world.state_hash()));
+      return kExitOk;
+    }
+    case End::kWalltime: {
+      spdlog::warn("wall-time limit: stopping at step {} t={:.6g} after {}", s.step, s.time,
+                   format_duration(std::chrono::duration<double>(clock::now() - options.started).count()));
+      if (!final_checkpoint("max-walltime")) return kExitCantCreate;
+      spdlog::info("exiting {} so the job can be resubmitted with --restart auto", kExitTempFail);
+      return kExitTempFail;
+    }
+    case End::kDone:
+      break;
+  }
+  spdlog::info("reached t={:.6g} at step {} with {} rods in {}", s.time, s.step, s.rods.size(),
+               format_duration(elapsed));
+  bool saved = true;
+  if (s.step != options.start_step) {
+    saved = final_checkpoint("final");
+  } else if (options.autosaver != nullptr) {
+    saved = options.autosaver->wait_idle();
+  }
   result_out << "state_hash=" << hash_hex(world.state_hash()) << std::endl;
-  return 0;
+  return saved ? kExitOk : kExitCantCreate;
 }
 
 }  // namespace rods::server

@@ -1,78 +1,105 @@
 // rodd: the rods daemon. In batch mode (--batch --until T) it runs one colony to time T and
-// prints `state_hash=<hex>` as its last line.
+// prints `state_hash=<hex>` as its last line; with --data-dir it checkpoints and restarts
+// (server/CHECKPOINTS.md).
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <iostream>
 
-#include "batch_runner.hpp"
+#include "batch_command.hpp"
+#include "exit_codes.hpp"
 #include "rods/params.hpp"
-#include "rods/world.hpp"
-
-namespace {
-
-// sysexits.h
-constexpr int kExitUsage = 64;
-constexpr int kExitConfig = 78;
-constexpr int kExitSoftware = 70;
-
-}  // namespace
 
 int main(int argc, char** argv) {
+  using namespace rods::server;
   CLI::App app{"rodd: simulation daemon for proliferating rod-shaped cells in an open channel"};
+  BatchCommand batch_command;
   bool batch = false;
-  double until = 0.0;
-  std::string config_path;
-  std::int64_t threads = 0;
   std::string log_level = "info";
-  double progress_every = 5.0;
   bool print_config = false;
+  std::string inspect_path;
+  std::string max_walltime, walltime_margin;
   app.add_flag("--batch", batch, "run to --until without serving the protocol, then exit");
-  app.add_option("--until", until, "simulation time to reach in batch mode")->check(CLI::NonNegativeNumber);
-  app.add_option("--config", config_path, "TOML file of parameters (defaults built in)");
-  app.add_option("--threads", threads, "threads of the force loop (overrides the config)")
+  app.add_option("--until", batch_command.until, "simulation time to reach in batch mode")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--config", batch_command.config_path, "TOML file of parameters (defaults built in)");
+  app.add_option("--threads", batch_command.threads,
+                 "threads of the force loop (overrides the config and the checkpoint; results "
+                 "do not depend on it)")
       ->check(CLI::Range(1, 256));
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  app.add_option("--progress-every", progress_every, "wall seconds between progress lines")
+  app.add_option("--progress-every", batch_command.progress_every_s,
+                 "wall seconds between progress lines")
       ->check(CLI::PositiveNumber);
   app.add_flag("--print-config", print_config, "print the resolved parameters as TOML and exit");
+  app.add_option("--data-dir", batch_command.data_dir,
+                 "directory of the run: run.toml, checkpoints/ (created if needed)");
+  app.add_option("--autosave-every", batch_command.autosave_every,
+                 "simulation time between checkpoints in --data-dir (0: only at the end and on "
+                 "signals)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--keep-checkpoints", batch_command.keep_checkpoints,
+                 "how many of the newest checkpoints to keep")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--restart", batch_command.restart,
+                 "never: refuse a --data-dir that holds a run; auto: resume from its newest valid "
+                 "checkpoint (or start it if it has none); PATH: resume from that checkpoint")
+      ->capture_default_str();
+  app.add_option("--max-walltime", max_walltime,
+                 "checkpoint and exit 75 before this much wall time has passed (3600, 90m, 1h30m)");
+  app.add_option("--walltime-margin", walltime_margin,
+                 "how long before --max-walltime to stop (default min(60s, max-walltime/20))");
+  app.add_option("--set", batch_command.set,
+                 "TIME:NAME=VALUE: change a live parameter at the step boundary nearest TIME "
+                 "(repeatable; stored in checkpoints)");
+  app.add_option("--inspect-checkpoint", inspect_path,
+                 "check a checkpoint file, print what it holds and exit (0, 65 damaged, 66 missing)");
   try {
     app.parse(argc, argv);
+    if (!max_walltime.empty()) batch_command.max_walltime_s = parse_duration(max_walltime);
+    if (!walltime_margin.empty()) batch_command.walltime_margin_s = parse_duration(walltime_margin);
   } catch (const CLI::ParseError& err) {
     const int code = app.exit(err);
-    return code == 0 ? 0 : kExitUsage;
+    return code == 0 ? kExitOk : kExitUsage;
+  } catch (const std::invalid_argument& err) {
+    std::cerr << "rodd: " << err.what() << "\n";
+    return kExitUsage;
   }
   auto logger = spdlog::stderr_color_mt("rodd");
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
 
-  rods::Params params;
-  try {
-    if (!config_path.empty()) params = rods::params_from_toml_file(config_path);
-    if (threads > 0) rods::set_param(params, "threads", rods::ParamValue{threads});
-    rods::validate(params);
-  } catch (const rods::ParamError& err) {
-    spdlog::error("config: {}", err.what());
-    return kExitConfig;
-  }
+  if (!inspect_path.empty()) return inspect_checkpoint(inspect_path, std::cout);
   if (print_config) {
-    std::cout << rods::params_to_toml(params);
-    return 0;
+    try {
+      rods::Params params;
+      if (!batch_command.config_path.empty()) {
+        if (!std::filesystem::exists(batch_command.config_path)) {
+          spdlog::error("config file '{}' does not exist", batch_command.config_path);
+          return kExitNoInput;
+        }
+        params = rods::params_from_toml_file(batch_command.config_path);
+      }
+      if (batch_command.threads > 0) {
+        rods::set_param(params, "threads", rods::ParamValue{batch_command.threads});
+      }
+      rods::validate(params);
+      std::cout << rods::params_to_toml(params);
+      return kExitOk;
+    } catch (const rods::ParamError& err) {
+      spdlog::error("config: {}", err.what());
+      return kExitConfig;
+    }
   }
   if (!batch) {
     spdlog::error("the TCP daemon is not built yet; run with --batch --until T");
     return kExitUsage;
   }
-  try {
-    rods::World world(params);
-    spdlog::info("{} rods, seed {}, dt {}, {} thread(s); running to t = {}",
-                 world.state().rods.size(), params.seed, params.dt, params.threads, until);
-    return rods::server::run_batch(world, {until, progress_every}, std::cout);
-  } catch (const std::exception& err) {
-    spdlog::error("{}", err.what());
-    return kExitSoftware;
-  }
+  return run_batch_command(batch_command, std::cout);
 }

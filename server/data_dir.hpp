@@ -1,0 +1,54 @@
+// The data directory of a run (--data-dir):
+//
+//   DIR/run.toml                 the resolved parameters the run started with
+//   DIR/rodd.lock                held (flock) by the rodd using DIR; holds its pid
+//   DIR/checkpoints/             a rods::CheckpointStore: ckpt-<step>.rods, LATEST, ...
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "rods/checkpoint.hpp"
+#include "rods/params.hpp"
+
+namespace rods::server {
+
+// The directory cannot be used; `exit_code` is the sysexits code to end with.
+class DataDirError : public std::runtime_error {
+ public:
+  DataDirError(int exit_code, const std::string& message)
+      : std::runtime_error(message), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+class DataDir {
+ public:
+  // Creates the directory, takes its lock (one rodd per directory) and removes temporary files
+  // left by an interrupted checkpoint write. Throws DataDirError.
+  DataDir(std::string path, int keep_checkpoints);
+  ~DataDir();
+  DataDir(const DataDir&) = delete;
+  DataDir& operator=(const DataDir&) = delete;
+
+  const std::string& path() const { return path_; }
+  CheckpointStore& checkpoints() { return store_; }
+  std::string run_params_path() const { return path_ + "/run.toml"; }
+
+  // True when the directory already holds a run: run.toml or a checkpoint.
+  bool holds_run() const;
+  // The parameters in run.toml, or nullopt when there is none. Throws ParamError.
+  std::optional<Params> run_params() const;
+  // Writes run.toml atomically; `comment` (lines without '#') goes on top. Throws DataDirError.
+  void write_run_params(const Params& params, const std::string& comment);
+
+ private:
+  std::string path_;
+  int lock_fd_ = -1;
+  CheckpointStore store_;
+};
+
+}  // namespace rods::server
