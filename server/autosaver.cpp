@@ -18,7 +18,7 @@ Autosaver::~Autosaver() {
   thread_.join();
 }
 
-void Autosaver::submit(Checkpoint checkpoint, std::string reason) {
+void Autosaver::submit(Checkpoint checkpoint, std::string reason, double copy_ms) {
   std::unique_lock lock(mutex_);
   if (busy_) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -28,9 +28,18 @@ void Autosaver::submit(Checkpoint checkpoint, std::string reason) {
   }
   job_ = std::move(checkpoint);
   job_reason_ = std::move(reason);
+  job_copy_ms_ = copy_ms;
   busy_ = true;
   lock.unlock();
   cv_.notify_all();
+}
+
+Checkpoint Autosaver::recycled() {
+  std::lock_guard lock(mutex_);
+  if (!spare_) return Checkpoint{};
+  Checkpoint out = std::move(*spare_);
+  spare_.reset();
+  return out;
 }
 
 bool Autosaver::wait_idle() {
@@ -48,6 +57,7 @@ void Autosaver::run() {
   for (;;) {
     Checkpoint job;
     std::string reason;
+    double copy_ms = 0.0;
     {
       std::unique_lock lock(mutex_);
       cv_.wait(lock, [this] { return quit_ || job_.has_value(); });
@@ -55,6 +65,7 @@ void Autosaver::run() {
       job = std::move(*job_);
       job_.reset();
       reason = std::move(job_reason_);
+      copy_ms = job_copy_ms_;
     }
     const auto t0 = std::chrono::steady_clock::now();
     std::string path, error;
@@ -72,8 +83,9 @@ void Autosaver::run() {
         stats_.written += 1;
         stats_.last_path = path;
         stats_.last_ok = true;
-        spdlog::info("checkpoint ({}) at step {} t={:.6g}: {} ({} bytes, {} rods, {:.1f} ms)", reason,
-                     job.state.step, job.state.time, path, bytes, job.state.rods.size(), ms);
+        spdlog::info("checkpoint ({}) at step {} t={:.6g}: {} ({} bytes, {} rods; the run paused "
+                     "{:.2f} ms for the copy, the writer took {:.1f} ms)", reason, job.state.step,
+                     job.state.time, path, bytes, job.state.rods.size(), copy_ms, ms);
       } else {
         stats_.failed += 1;
         stats_.last_error = error;
@@ -84,6 +96,7 @@ void Autosaver::run() {
                                                      " stays valid");
       }
       busy_ = false;
+      spare_ = std::move(job);
     }
     cv_.notify_all();
   }

@@ -20,9 +20,13 @@ class Autosaver {
   Autosaver(const Autosaver&) = delete;
   Autosaver& operator=(const Autosaver&) = delete;
 
+  // An object to copy the next checkpoint into: the one written last, so that copying the state
+  // reuses its memory (a fresh 6 MB for 50 000 rods costs more in page faults than the copy).
+  Checkpoint recycled();
   // Hands a checkpoint (already a copy) to the writer. If the previous one is still being
   // written, waits for it first: checkpoints are written in order, one at a time.
-  void submit(Checkpoint checkpoint, std::string reason);
+  // `copy_ms` is how long the run stopped to copy it (for the log line).
+  void submit(Checkpoint checkpoint, std::string reason, double copy_ms = 0.0);
   // Waits until nothing is in flight. Returns whether the last write succeeded.
   bool wait_idle();
 
@@ -42,7 +46,9 @@ class Autosaver {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<Checkpoint> job_;
+  std::optional<Checkpoint> spare_;
   std::string job_reason_;
+  double job_copy_ms_ = 0.0;
   bool busy_ = false;
   bool quit_ = false;
   Stats stats_;

@@ -45,9 +45,14 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
       spdlog::warn("no --data-dir: {} checkpoint at step {} skipped", reason, world.state().step);
       return;
     }
-    Checkpoint ckpt = make_checkpoint(world);
+    const auto t0 = clock::now();
+    Checkpoint ckpt = options.autosaver->recycled();
+    ckpt.params = world.params();
+    ckpt.state = world.state();  // the copy: the only time the run waits for a checkpoint
+    ckpt.extensions.clear();
     ckpt.extensions[kScheduleExtension] = encode_schedule(options.schedule);
-    options.autosaver->submit(std::move(ckpt), reason);
+    const double copy_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    options.autosaver->submit(std::move(ckpt), reason, copy_ms);
   };
   // The final checkpoint of this process, written before it exits.
   auto final_checkpoint = [&](const char* reason) -> bool {
