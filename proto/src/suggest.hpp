@@ -1,0 +1,26 @@
+// "Did you mean ...?" for misspelt method, param and enum names (internal).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rods::proto::detail {
+
+/// Levenshtein distance between two short ASCII names.
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+/// The candidate closest to `word`, if it is close enough to be a plausible typo: at most
+/// max(1, |word| / 3) edits away (so "pasue" -> "pause", "intervall" -> "interval", but "x" does
+/// not suggest "mu").
+std::optional<std::string> closest_match(std::string_view word,
+                                         const std::vector<std::string>& candidates);
+
+/// " (did you mean \"x\"?)" or "".
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
+/// "a, b, c"
+std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
+
+}  // namespace rods::proto::detail
