@@ -1,1 +1,184 @@
-int main() { return 0; }
+// rods-bench: the engine's speed and memory on the standard scenario (the default channel in
+// steady state) for 1 and 2 threads, and on a scaling scenario 10× wider and longer
+// (~50 000 rods). Prints a report; the last line is `rod_steps_per_s=<n>` for the standard
+// scenario with 2 threads. Numbers, never assertions: the machine may be shared and noisy.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "rods/world.hpp"
+
+namespace {
+
+using rods::Params;
+using rods::PhaseTimings;
+using rods::World;
+
+double peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) * 1024.0;  // Linux reports KiB
+}
+
+struct Timed {
+  double rod_steps_per_s = 0;
+  double ns_per_rod_step = 0;
+  double mean_rods = 0;
+  PhaseTimings phases;
+};
+
+// Runs `steps` steps and measures wall time; phase shares from the engine's own timers.
+Timed time_steps(World& world, std::int64_t steps) {
+  const PhaseTimings before = world.timings();
+  const auto t0 = std::chrono::steady_clock::now();
+  world.run_steps(steps);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Timed out;
+  const PhaseTimings& after = world.timings();
+  const auto rod_steps = static_cast<double>(after.rod_steps - before.rod_steps);
+  out.rod_steps_per_s = rod_steps / wall;
+  out.ns_per_rod_step = 1e9 * wall / rod_steps;
+  out.mean_rods = rod_steps / static_cast<double>(steps);
+  for (int k = 0; k < PhaseTimings::kCount; ++k) {
+    out.phases.seconds[static_cast<std::size_t>(k)] =
+        after.seconds[static_cast<std::size_t>(k)] - before.seconds[static_cast<std::size_t>(k)];
+  }
+  out.phases.neighbour_rebuilds = after.neighbour_rebuilds - before.neighbour_rebuilds;
+  out.phases.rod_steps = after.rod_steps - before.rod_steps;
+  return out;
+}
+
+void print_phases(const Timed& t) {
+  double total = 0;
+  for (double s : t.phases.seconds) total += s;
+  std::printf("    phase shares:");
+  for (int k = 0; k < PhaseTimings::kCount; ++k) {
+    std::printf(" %s %.1f%%", PhaseTimings::kNames[static_cast<std::size_t>(k)],
+                100.0 * t.phases.seconds[static_cast<std::size_t>(k)] / total);
+  }
+  std::printf("\n    neighbour-list rebuilds: %.3f%% of rods per step\n",
+              100.0 * static_cast<double>(t.phases.neighbour_rebuilds) /
+                  static_cast<double>(t.phases.rod_steps));
+}
+
+// The standard steady state tiled tiles×tiles into a channel tiles× wider and longer, moving
+// with the steady flow v_z = a z of the large channel.
+World tiled_world(const World& standard, int tiles) {
+  const Params& p = standard.params();
+  Params big = p;
+  big.Lx = p.Lx * tiles;
+  big.Lz = p.Lz * tiles;
+  // The inertial-plus-drag load grows as L² (MODEL.md §9): a channel 10× longer carries ~100×
+  // the central pressure, and at k_n = 2e6 overlaps would reach 0.2 d, beyond the hard-rod
+  // regime. Keep overlaps as in the standard scenario, δ ∝ (F/k_n)^{2/3}: k_n × tiles², and
+  // the contact time ∝ k_n^{−2/5} sets dt × tiles^{−4/5}.
+  big.k_n = p.k_n * tiles * tiles;
+  big.dt = p.dt * std::pow(static_cast<double>(tiles), -0.8);
+  big.sample_interval = 1000 * big.dt;
+  rods::WorldState s;
+  const rods::RodStore& r = standard.state().rods;
+  std::int64_t id = 0;
+  for (int iz = 0; iz < tiles; ++iz) {
+    for (int ix = 0; ix < tiles; ++ix) {
+      const double ox = (ix - 0.5 * (tiles - 1)) * p.Lx;
+      const double oz = (iz - 0.5 * (tiles - 1)) * p.Lz;
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        rods::Rod rod = r.get(i);
+        // Keep only capsules wholly inside their tile along z: those sticking out of the open
+        // ends would overlap the next tile's rods.
+        const double reach = 0.5 * (rod.length - 1.0) * std::fabs(std::sin(rod.theta)) + 0.5;
+        if (std::fabs(rod.z) + reach > 0.5 * p.Lz) continue;
+        rod.id = id++;
+        rod.parent_id = -1;
+        rod.x += ox;
+        rod.z += oz;
+        rod.vx = 0;
+        rod.vz = p.a * rod.z;
+        rod.omega = 0;
+        rod.fx = rod.fz = rod.torque = 0;
+        s.rods.push_back(rod);
+      }
+    }
+  }
+  s.next_id = id;
+  s.next_sample_index = 1;
+  s.time = standard.state().time;
+  s.time_origin = s.time;
+  return World(big, std::move(s));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::int64_t timed_steps = 20000;
+  bool scaling = true;
+  double fill_time = 15.0;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--steps") == 0 && k + 1 < argc) timed_steps = std::atoll(argv[++k]);
+    else if (std::strcmp(argv[k], "--no-scaling") == 0) scaling = false;
+    else if (std::strcmp(argv[k], "--fill-time") == 0 && k + 1 < argc) fill_time = std::atof(argv[++k]);
+    else {
+      std::fprintf(stderr, "usage: rods-bench [--steps N] [--fill-time T] [--no-scaling]\n");
+      return 64;
+    }
+  }
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress visible when piped to a file
+  const double rss_baseline = peak_rss_bytes();
+  std::printf("rods-bench (build %s)\n", RODS_BUILD_ID);
+  std::printf("standard scenario: default parameters, filled to t = %g, then %lld timed steps\n",
+              fill_time, static_cast<long long>(timed_steps));
+  Params params;
+  World world(params);
+  world.run_until(fill_time);
+  std::printf("  steady state: %zu rods at t = %g\n", world.state().rods.size(), world.state().time);
+  double two_thread_rate = 0, one_thread_ns = 0;
+  for (std::int64_t threads : {1, 2}) {
+    Params p = world.params();
+    p.threads = threads;
+    world.set_params(p);
+    const Timed t = time_steps(world, timed_steps);
+    std::printf("  %lld thread(s): %.3g rod-steps/s (%.1f ns per rod-step, %.0f rods)\n",
+                static_cast<long long>(threads), t.rod_steps_per_s, t.ns_per_rod_step, t.mean_rods);
+    print_phases(t);
+    if (threads == 2) two_thread_rate = t.rod_steps_per_s;
+    if (threads == 1) one_thread_ns = t.ns_per_rod_step;
+  }
+  const double standard_rods = static_cast<double>(world.state().rods.size());
+  const double rss_standard = peak_rss_bytes();
+  std::printf("  peak RSS %.1f MiB (%.0f bytes per rod above the %.1f MiB baseline)\n",
+              rss_standard / 1048576.0, (rss_standard - rss_baseline) / standard_rods,
+              rss_baseline / 1048576.0);
+
+  if (scaling) {
+    std::printf("scaling scenario: the steady state tiled 10×10 (channel 550 × 550, k_n × 100, "
+                "dt × 10^-0.8 to stay hard-rod)\n");
+    World big = tiled_world(world, 10);
+    const double rss_before_big = rss_standard;
+    big.run_steps(1000);  // let the tiles' seams relax
+    const std::int64_t big_steps = 2000;
+    for (std::int64_t threads : {1, 2}) {
+      Params p = big.params();
+      p.threads = threads;
+      big.set_params(p);
+      const Timed t = time_steps(big, big_steps);
+      std::printf("  %lld thread(s): %.3g rod-steps/s (%.1f ns per rod-step, %.0f rods)\n",
+                  static_cast<long long>(threads), t.rod_steps_per_s, t.ns_per_rod_step, t.mean_rods);
+      print_phases(t);
+      if (threads == 1) {
+        std::printf("  per-rod cost relative to the standard scenario (1 thread): %.2f\n",
+                    t.ns_per_rod_step / one_thread_ns);
+      }
+    }
+    const double n_big = static_cast<double>(big.state().rods.size());
+    const double rss_big = peak_rss_bytes();
+    std::printf("  peak RSS %.1f MiB: %.0f bytes per rod\n", rss_big / 1048576.0,
+                (rss_big - rss_before_big) / n_big);
+  }
+  std::printf("rod_steps_per_s=%.0f\n", two_thread_rate);
+  return 0;
+}

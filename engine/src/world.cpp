@@ -22,6 +22,10 @@ std::int64_t steps_between(double from, double to, double dt) {
   return static_cast<std::int64_t>(std::llround((to - from) / dt));
 }
 
+// How many rods ahead the force loop prefetches partner data; ~4 covers a memory latency of
+// ~100 ns at ~30 ns of work per contact.
+constexpr std::size_t kPrefetchAhead = 4;
+
 struct World::Impl {
   Params params;
   WorldState state;
@@ -31,6 +35,7 @@ struct World::Impl {
   double growth_factor_dt = -1.0;
   VirialField virial;
   Observables latest;
+  std::vector<RodEvent> events;          // of the last step (for the recorder's lineage)
   bool sampled = false;
   bool failed = false;
   std::string failure;
@@ -141,6 +146,15 @@ struct World::Impl {
       double wxx = 0.0, wxz = 0.0, wzx = 0.0, wzz = 0.0;
       const std::int32_t* partners = neighbours.partners(i);
       const std::int32_t count = neighbours.partner_count(i);
+      // Storage is in id order, so partners are scattered in memory: fetch the partners of a
+      // rod a few iterations ahead while this one computes (hides the cache misses that
+      // dominate at 10⁴–10⁵ rods; no effect on results).
+      if (i + kPrefetchAhead < n) {
+        const std::int32_t* ahead = neighbours.partners(i + kPrefetchAhead);
+        for (std::int32_t k = 0; k < neighbours.partner_count(i + kPrefetchAhead); ++k) {
+          __builtin_prefetch(&bodies[static_cast<std::size_t>(ahead[k])]);
+        }
+      }
       for (std::int32_t k = 0; k < count; ++k) {
         const auto j = static_cast<std::size_t>(partners[k]);
         const bool i_is_low = i < j;
@@ -263,6 +277,7 @@ struct World::Impl {
     std::vector<Rod> daughters;
     daughters.reserve(2 * dividing.size());
     for (std::size_t i : dividing) {
+      events.push_back({r.id[i], r.parent_id[i], r.birth_time[i], RodEvent::kDivided});
       const auto pair = divide(r.get(i), params, state.next_id, t_new);
       state.next_id += 2;
       daughters.push_back(pair[0]);
@@ -277,10 +292,14 @@ struct World::Impl {
     std::vector<std::int32_t> new_index(n, -1), first(n, -1), second(n, -1);
     std::vector<std::size_t> survivors;
     survivors.reserve(n);
+    auto exit_fate = [&](double z) { return z > 0 ? RodEvent::kExitedHigh : RodEvent::kExitedLow; };
     std::size_t d = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (d < dividing.size() && dividing[d] == i) { ++d; continue; }
-      if (exits(r.z[i])) continue;
+      if (exits(r.z[i])) {
+        events.push_back({r.id[i], r.parent_id[i], r.birth_time[i], exit_fate(r.z[i])});
+        continue;
+      }
       new_index[i] = static_cast<std::int32_t>(survivors.size());
       survivors.push_back(i);
     }
@@ -289,7 +308,10 @@ struct World::Impl {
     for (std::size_t k = 0; k < dividing.size(); ++k) {
       for (int side = 0; side < 2; ++side) {
         const Rod& child = daughters[2 * k + static_cast<std::size_t>(side)];
-        if (exits(child.z)) continue;
+        if (exits(child.z)) {
+          events.push_back({child.id, child.parent_id, child.birth_time, exit_fate(child.z)});
+          continue;
+        }
         (side == 0 ? first : second)[dividing[k]] =
             static_cast<std::int32_t>(survivors.size() + born.size());
         born.push_back(child);
@@ -336,6 +358,7 @@ struct World::Impl {
         static_cast<double>(state.step + 1 - state.time_origin_step) * params.dt;
     const bool sample = t_after + 0.5 * params.dt >= state.next_sample_time(params.sample_interval);
     const std::size_t n_before = state.rods.size();
+    events.clear();
 
     const auto t0 = clock::now();
     kick_drift_grow();
@@ -423,6 +446,12 @@ const WorldState& World::state() const { return impl_->state; }
 std::uint64_t World::state_hash() const { return rods::state_hash(impl_->state); }
 const Observables& World::observables() const { return impl_->latest; }
 bool World::sampled_last_step() const { return impl_->sampled; }
+RodVirial World::rod_virial() const {
+  const VirialField& v = impl_->virial;
+  if (!impl_->sampled || v.xx.size() != impl_->state.rods.size()) return {};
+  return {v.xx, v.xz, v.zx, v.zz};
+}
+const std::vector<RodEvent>& World::last_step_events() const { return impl_->events; }
 const PhaseTimings& World::timings() const { return impl_->timings; }
 
 }  // namespace rods
