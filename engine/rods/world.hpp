@@ -5,8 +5,10 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rods/observables.hpp"
 #include "rods/params.hpp"
@@ -30,6 +32,23 @@ struct PhaseTimings {
   std::int64_t steps = 0;
   std::int64_t rod_steps = 0;
   std::int64_t neighbour_rebuilds = 0;   // rods whose list was rebuilt
+};
+
+// A rod that left the colony in a step: it divided, or its centre crossed an open end (MODEL.md
+// §2, §4). Daughters that lie beyond an end at birth leave in the step they are born in.
+struct RodEvent {
+  enum Fate : std::int8_t { kDivided = 1, kExitedLow = 2, kExitedHigh = 3 };
+  std::int64_t id = 0;
+  std::int64_t parent_id = -1;
+  double birth_time = 0.0;   // [time]
+  Fate fate = kDivided;
+};
+
+// Per-rod virial W_i = Σ_{c of i} r^{ic} ⊗ F^{ic} of rod–rod contacts (MODEL.md §8) in storage
+// order [mass d²/time²]: the paper stress of a region 𝒱 is Σ_{i∈𝒱} W_i / (2𝒱). A dividing
+// rod's virial is shared equally by its daughters.
+struct RodVirial {
+  std::span<const double> xx, xz, zx, zz;
 };
 
 class World {
@@ -70,6 +89,12 @@ class World {
   const Observables& observables() const;
   // True when the last step took a sample.
   bool sampled_last_step() const;
+  // The per-rod virial of the last step when it took a sample (one entry per rod of state()),
+  // else empty spans. For the recorder's snapshots; the engine keeps it only on sampling steps.
+  RodVirial rod_virial() const;
+  // The rods that divided or left in the last step, in the order the step handled them
+  // (dividing parents by id, then exits by id, then daughters beyond an end at birth).
+  const std::vector<RodEvent>& last_step_events() const;
 
   const PhaseTimings& timings() const;
 
