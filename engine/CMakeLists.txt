@@ -20,3 +20,17 @@ target_compile_definitions(rods_engine PUBLIC RODS_BUILD_ID="${RODS_BUILD_ID}")
 
 add_executable(rods-bench bench/rods_bench.cpp)
 target_link_libraries(rods-bench PRIVATE rods::engine rods::build_flags)
+
+# The recorder (HDF5 output, H5MD 1.1): a library of its own, so the engine's step knows nothing
+# of files; the server and rods-bench link it.
+add_library(rods_recorder
+  src/h5_file.cpp
+  src/recorder.cpp)
+add_library(rods::recorder ALIAS rods_recorder)
+target_include_directories(rods_recorder
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(rods_recorder PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(rods_recorder
+  PUBLIC rods::engine
+  PRIVATE rods::build_flags ${HDF5_C_LIBRARIES})

@@ -9,7 +9,7 @@ add_library(rods_server STATIC
 add_library(rods::server ALIAS rods_server)
 target_include_directories(rods_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rods_server
-  PUBLIC rods::engine spdlog::spdlog
+  PUBLIC rods::engine rods::recorder spdlog::spdlog
   PRIVATE rods::build_flags)
 find_package(Threads REQUIRED)
 target_link_libraries(rods_server PUBLIC Threads::Threads)

@@ -14,6 +14,7 @@
 #include "data_dir.hpp"
 #include "exit_codes.hpp"
 #include "rods/checkpoint.hpp"
+#include "rods/recorder.hpp"
 #include "rods/world.hpp"
 #include "schedule.hpp"
 #include "signals.hpp"
@@ -135,6 +136,35 @@ Start resolve_start(const BatchCommand& c, DataDir* dir) {
   return start;
 }
 
+// A new segment of the run's HDF5 record, taking up the cadences where the checkpoint left them.
+std::unique_ptr<Recorder> open_record(const BatchCommand& c, const DataDir& dir, const Start& start,
+                                      const World& world) {
+  RecorderOptions options;
+  options.dir = dir.path();
+  options.restart_from = start.source;
+  options.flush_every_s = c.record_flush_every_s;
+  std::string cursor;
+  if (start.checkpoint) {
+    if (auto it = start.checkpoint->extensions.find(kRecorderExtension);
+        it != start.checkpoint->extensions.end()) {
+      cursor = it->second;
+    }
+  }
+  std::unique_ptr<Recorder> recorder;
+  try {
+    recorder = std::make_unique<Recorder>(options, world, cursor);
+  } catch (const RecorderError& err) {
+    throw Fail{kExitCantCreate, err.what()};
+  }
+  for (const std::string& path : recorder->recovered()) {
+    spdlog::warn("{} was left open by a killed writer: marked closed (the reader keeps its rows up "
+                 "to the step the next segment starts from)", path);
+  }
+  spdlog::info("recording to {} (segment {}, from step {})", recorder->path(), recorder->segment(),
+               world.state().step);
+  return recorder;
+}
+
 int run(const BatchCommand& c, std::ostream& out) {
   const auto started = std::chrono::steady_clock::now();
   if (c.restart.empty()) {
@@ -231,7 +261,9 @@ int run(const BatchCommand& c, std::ostream& out) {
       }
     }
     for (const auto& [key, value] : ckpt.extensions) {
-      if (key != kScheduleExtension) spdlog::info("checkpoint extension '{}' is not used in batch mode", key);
+      if (key != kScheduleExtension && key != kRecorderExtension) {
+        spdlog::info("checkpoint extension '{}' is not used in batch mode", key);
+      }
     }
     if (dir && !run_toml) {
       dir->write_run_params(params, "parameters at the restart from " + start.source + " (step " +
@@ -266,9 +298,12 @@ int run(const BatchCommand& c, std::ostream& out) {
   options.schedule = std::move(schedule);
   options.start_step = start_step;
   std::unique_ptr<Autosaver> autosaver;
+  std::unique_ptr<Recorder> recorder;
   if (dir) {
     autosaver = std::make_unique<Autosaver>(dir->checkpoints());
     options.autosaver = autosaver.get();
+    recorder = open_record(c, *dir, start, *world);
+    options.recorder = recorder.get();
   }
   install_signal_handlers();
   return run_batch(*world, std::move(options), out);

@@ -21,6 +21,7 @@ struct BatchCommand {
   double max_walltime_s = 0.0;        // 0 : no limit
   double walltime_margin_s = -1.0;    // < 0 : min(60 s, max_walltime / 20)
   std::vector<std::string> set;       // "T:name=value"
+  double record_flush_every_s = 10.0; // wall seconds between blocks of the HDF5 record at most
 };
 
 // Returns the process exit code (exit_codes.hpp); prints `state_hash=<hex>` on `out` when the

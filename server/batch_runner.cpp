@@ -29,9 +29,27 @@ double next_autosave_after(double time, double dt, double every) {
   return (std::floor((time + 0.5 * dt) / every) + 1.0) * every;
 }
 
-}  // namespace
+// One accepted command for the record's journal, as a JSON object.
+std::string journal_line(const std::string& set_text) {
+  std::string escaped;
+  for (char c : set_text) {
+    if (c == '"' || c == '\\') escaped += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) escaped += c;
+  }
+  return "{\"command\":\"set\",\"source\":\"--set\",\"text\":\"" + escaped + "\"}";
+}
 
-int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
+// Closes the record at the end of the run and says what it cost. Throws RecorderError.
+void close_record(Recorder* recorder) {
+  if (recorder == nullptr) return;
+  recorder->close();
+  const Recorder::Stats& r = recorder->stats();
+  spdlog::info("recorded {} samples, {} snapshots, {} fields, {} lineage rows, {} commands in {} "
+               "({} blocks, {:.2f} s in the recorder)", r.samples, r.snapshots, r.fields,
+               r.lineage_rows, r.commands, recorder->path(), r.blocks, r.seconds);
+}
+
+int run_batch_steps(World& world, BatchOptions options, std::ostream& result_out) {
   const auto start = clock::now();
   auto last_report = start;
   const double t_start = world.state().time;
@@ -45,12 +63,14 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
       spdlog::warn("no --data-dir: {} checkpoint at step {} skipped", reason, world.state().step);
       return;
     }
+    if (options.recorder != nullptr) options.recorder->flush(/*durable=*/true);
     const auto t0 = clock::now();
     Checkpoint ckpt = options.autosaver->recycled();
     ckpt.params = world.params();
     ckpt.state = world.state();  // the copy: the only time the run waits for a checkpoint
     ckpt.extensions.clear();
     ckpt.extensions[kScheduleExtension] = encode_schedule(options.schedule);
+    if (options.recorder != nullptr) ckpt.extensions[kRecorderExtension] = options.recorder->cursor();
     const double copy_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     options.autosaver->submit(std::move(ckpt), reason, copy_ms);
   };
@@ -67,7 +87,14 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
       const WorldState& s = world.state();
       const double dt = world.params().dt;
       if (s.time + 0.5 * dt >= options.until) break;
+      const std::size_t applied_before = options.schedule.applied;
       apply_due_changes(world, options.schedule);
+      if (options.recorder != nullptr) {
+        for (std::size_t k = applied_before; k < options.schedule.applied; ++k) {
+          options.recorder->record_command(s.step, s.time,
+                                           journal_line(options.schedule.changes[k].text));
+        }
+      }
       if (stop_signal() != 0) {
         end = End::kSignal;
         break;
@@ -85,6 +112,7 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
       }
 
       world.step();
+      if (options.recorder != nullptr) options.recorder->after_step(world);
 
       if ((world.state().step & 63) != 0) continue;
       const auto now = clock::now();
@@ -106,10 +134,12 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
     if (options.autosaver != nullptr) options.autosaver->wait_idle();
     spdlog::error("simulation stopped: {}; the last checkpoint stays valid", err.what());
     result_out << "state_hash=" << hash_hex(world.state_hash()) << std::endl;
+    close_record(options.recorder);  // the rows up to the failed step
     return kExitSoftware;
   } catch (const ParamError& err) {
     if (options.autosaver != nullptr) options.autosaver->wait_idle();
     spdlog::error("scheduled change rejected at step {}: {}", world.state().step, err.what());
+    close_record(options.recorder);
     return kExitConfig;
   }
 
@@ -121,6 +151,7 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
       spdlog::info("{} at step {} t={:.6g}: writing a checkpoint, then exiting",
                    signo == SIGINT ? "SIGINT" : "SIGTERM", s.step, s.time);
       if (!final_checkpoint(signo == SIGINT ? "SIGINT" : "SIGTERM")) return kExitCantCreate;
+      close_record(options.recorder);
       spdlog::info("stopped at step {} t={:.6g} with {} rods after {}; state hash {}; resume with "
                    "--restart auto", s.step, s.time, s.rods.size(), format_duration(elapsed),
                    hash_hex(world.state_hash()));
@@ -130,6 +161,7 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
       spdlog::warn("wall-time limit: stopping at step {} t={:.6g} after {}", s.step, s.time,
                    format_duration(std::chrono::duration<double>(clock::now() - options.started).count()));
       if (!final_checkpoint("max-walltime")) return kExitCantCreate;
+      close_record(options.recorder);
       spdlog::info("exiting {} so the job can be resubmitted with --restart auto", kExitTempFail);
       return kExitTempFail;
     }
@@ -144,8 +176,28 @@ int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
   } else if (options.autosaver != nullptr) {
     saved = options.autosaver->wait_idle();
   }
+  close_record(options.recorder);
   result_out << "state_hash=" << hash_hex(world.state_hash()) << std::endl;
   return saved ? kExitOk : kExitCantCreate;
+}
+
+}  // namespace
+
+int run_batch(World& world, BatchOptions options, std::ostream& result_out) {
+  Recorder* recorder = options.recorder;
+  Autosaver* autosaver = options.autosaver;
+  try {
+    return run_batch_steps(world, std::move(options), result_out);
+  } catch (const RecorderError& err) {
+    if (autosaver != nullptr) autosaver->wait_idle();
+    spdlog::error("{} (at step {}); stopping without a new checkpoint, so that --restart auto "
+                  "resumes from the last one with a seamless record", err.what(), world.state().step);
+    try {
+      recorder->close();
+    } catch (const RecorderError&) {  // already reported
+    }
+    return kExitCantCreate;
+  }
 }
 
 }  // namespace rods::server

@@ -13,6 +13,7 @@
 #include <ostream>
 
 #include "autosaver.hpp"
+#include "rods/recorder.hpp"
 #include "rods/world.hpp"
 #include "schedule.hpp"
 
@@ -27,6 +28,11 @@ struct BatchOptions {
   double stop_after_s = 0.0;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   Autosaver* autosaver = nullptr;   // none: no data directory, checkpoints are skipped
+  // Fed after every step; flushed durably before every checkpoint (whose extensions then carry
+  // its cursor), so a checkpoint never covers a row the record lacks; closed at the end. When
+  // recording fails the run stops with 73 without a new checkpoint: a restart from the last one
+  // continues a seamless record. None: nothing is recorded.
+  Recorder* recorder = nullptr;
   Schedule schedule;                // pending parameter changes
   std::int64_t start_step = -1;     // the step of the checkpoint the run resumed from
 };

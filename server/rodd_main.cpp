@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--print-config", print_config, "print the resolved parameters as TOML and exit");
   app.add_option("--data-dir", batch_command.data_dir,
-                 "directory of the run: run.toml, checkpoints/ (created if needed)");
+                 "directory of the run: run.toml, checkpoints/, the HDF5 record run-<k>.h5 "
+                 "(created if needed)");
   app.add_option("--autosave-every", batch_command.autosave_every,
                  "simulation time between checkpoints in --data-dir (0: only at the end and on "
                  "signals)")
@@ -57,6 +58,11 @@ int main(int argc, char** argv) {
   app.add_option("--set", batch_command.set,
                  "TIME:NAME=VALUE: change a live parameter at the step boundary nearest TIME "
                  "(repeatable; stored in checkpoints)");
+  app.add_option("--record-flush-every", batch_command.record_flush_every_s,
+                 "wall seconds between writes of the HDF5 record at most (live readers lag by "
+                 "about this; every checkpoint also writes it)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--inspect-checkpoint", inspect_path,
                  "check a checkpoint file, print what it holds and exit (0, 65 damaged, 66 missing)");
   try {

@@ -60,6 +60,11 @@ struct Params {
   std::int64_t stress_grid_nz = 10;   // local stress grid cells along z
   std::int64_t profile_bins = 55;     // bins of the velocity profile along z
 
+  // Recording (DESIGN.md "Files a run writes"). Snapshots and fields are taken on the first
+  // observable sample at or after each multiple of their interval; 0 turns them off.
+  double snapshot_interval = 1.0;     // between particles/rods snapshots [time]
+  double field_interval = 1.0;        // between stress-grid and velocity-profile records [time]
+
   // Execution: not physics. Results are bit-identical for any value.
   std::int64_t threads = 1;           // threads of the force loop
 };

@@ -52,6 +52,8 @@ const std::vector<Entry>& entries() {
     {{"stress_grid_nx", ParamType::kInt, "", "local stress grid cells across the channel", 1.0, 10000.0, false, false, {}}, &Params::stress_grid_nx},
     {{"stress_grid_nz", ParamType::kInt, "", "local stress grid cells along the channel", 1.0, 10000.0, false, false, {}}, &Params::stress_grid_nz},
     {{"profile_bins", ParamType::kInt, "", "bins of the velocity profile along z", 1.0, 100000.0, false, false, {}}, &Params::profile_bins},
+    {{"snapshot_interval", ParamType::kReal, "time", "interval between recorded rod snapshots (taken at the first sample at or after each multiple; 0: none)", 0.0, 1e9, false, true, {}}, &Params::snapshot_interval},
+    {{"field_interval", ParamType::kReal, "time", "interval between recorded stress grids and velocity profiles (at samples, as snapshots; 0: none)", 0.0, 1e9, false, true, {}}, &Params::field_interval},
     {{"threads", ParamType::kInt, "", "threads of the force loop (results do not depend on it)", 1.0, 256.0, false, true, {}}, &Params::threads},
   };
   return table;

@@ -84,6 +84,7 @@ TEST(CheckpointFormat, EveryParameterRoundTrips) {
   p.dt = 1.0e-4; p.max_overlap = 0.25; p.neighbour_skin = 0.75; p.N0 = 12;
   p.seed = 1234567890123LL; p.sample_interval = 0.2; p.stress_grid_nx = 7;
   p.stress_grid_nz = 9; p.profile_bins = 33; p.threads = 3;
+  p.snapshot_interval = 2.5; p.field_interval = 0.5;
   validate(p);
   // Every parameter of the table differs from its default, so each one is exercised.
   ASSERT_EQ(changed_params(Params{}, p).size(), param_specs().size());
