@@ -297,6 +297,7 @@ int run(const BatchCommand& c, std::ostream& out) {
   }
   options.schedule = std::move(schedule);
   options.start_step = start_step;
+  install_signal_handlers();  // before the record is opened: a signal from now on is handled
   std::unique_ptr<Autosaver> autosaver;
   std::unique_ptr<Recorder> recorder;
   if (dir) {
@@ -305,7 +306,6 @@ int run(const BatchCommand& c, std::ostream& out) {
     recorder = open_record(c, *dir, start, *world);
     options.recorder = recorder.get();
   }
-  install_signal_handlers();
   return run_batch(*world, std::move(options), out);
 }
 
