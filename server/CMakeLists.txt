@@ -16,3 +16,5 @@ target_link_libraries(rods_server PUBLIC Threads::Threads)
 
 add_executable(rodd rodd_main.cpp)
 target_link_libraries(rodd PRIVATE rods::server rods::build_flags CLI11::CLI11)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/daemon.cmake)  # the TCP daemon (rods::daemon) linked into rodd

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "batch_command.hpp"
+#include "daemon_command.hpp"
 #include "exit_codes.hpp"
 #include "rods/params.hpp"
 
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--inspect-checkpoint", inspect_path,
                  "check a checkpoint file, print what it holds and exit (0, 65 damaged, 66 missing)");
+  DaemonOptions daemon_options;
+  add_daemon_options(app, daemon_options);
   try {
     app.parse(argc, argv);
     if (!max_walltime.empty()) batch_command.max_walltime_s = parse_duration(max_walltime);
@@ -103,9 +106,7 @@ int main(int argc, char** argv) {
       return kExitConfig;
     }
   }
-  if (!batch) {
-    spdlog::error("the TCP daemon is not built yet; run with --batch --until T");
-    return kExitUsage;
-  }
+  if (!batch) return run_daemon(batch_command, daemon_options);
+  if (!daemon_options.replay.empty()) return run_replay(batch_command, daemon_options.replay, std::cout);
   return run_batch_command(batch_command, std::cout);
 }

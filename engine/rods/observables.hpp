@@ -41,10 +41,13 @@ struct Observables {
 
   // Columns: median and quartiles over lines z = const, 1 apart, |z| < L − ℓ0.
   double n_columns = 0.0, n_columns_q1 = 0.0, n_columns_q3 = 0.0;
+  std::vector<double> column_z;               // position of each counting line [d]
+  std::vector<std::int64_t> column_counts;    // rods whose capsule crosses each line
 
   // Local paper stress on a grid, rods assigned by centre; row-major [iz][ix], nz × nx.
   std::int64_t grid_nx = 0, grid_nz = 0;
   std::vector<double> field_xx, field_zz, field_xz;
+  std::vector<std::int64_t> field_count;      // rods per cell, by centre (those counted in σ)
 
   // Velocity profile in z bins across [−L, L]: mean v_z, v_x and rod count per bin.
   std::vector<double> profile_z, profile_vz, profile_vx;

@@ -17,6 +17,7 @@ void accumulate_stress(const Params& p, const VirialField& v, Observables& out) 
   out.field_xx.assign(cells, 0.0);
   out.field_zz.assign(cells, 0.0);
   out.field_xz.assign(cells, 0.0);
+  out.field_count.assign(cells, 0);
   Stress sum;
   double wall_low = 0.0, wall_high = 0.0;
   const double cell_x = p.Lx / static_cast<double>(nx);
@@ -38,6 +39,7 @@ void accumulate_stress(const Params& p, const VirialField& v, Observables& out) 
     out.field_xx[c] += v.xx[i];
     out.field_zz[c] += v.zz[i];
     out.field_xz[c] += 0.5 * (v.xz[i] + v.zx[i]);
+    out.field_count[c] += 1;
   }
   // σ = (1/(2𝒱)) Σ r ⊗ F ("paper"); Love–Weber = 2σ (MODEL.md §8).
   const double inv_2v = 1.0 / (2.0 * p.Lx * p.Lz);
@@ -104,6 +106,8 @@ void compute_state_observables(const Params& p, const WorldState& s, Observables
   // |z_k − z_c| ≤ h|u_z| + d/2. Counted with a difference array over lines.
   const double z_span = L - p.ell0;
   std::vector<double> columns;
+  out.column_z.clear();
+  out.column_counts.clear();
   if (z_span > 0.0) {
     const auto n_lines = static_cast<std::int64_t>(std::ceil(2.0 * z_span)) ;
     std::vector<std::int64_t> diff(static_cast<std::size_t>(n_lines + 1), 0);
@@ -120,7 +124,11 @@ void compute_state_observables(const Params& p, const WorldState& s, Observables
     std::int64_t running = 0;
     for (std::int64_t k = 0; k < n_lines; ++k) {
       running += diff[static_cast<std::size_t>(k)];
-      if (-z_span + static_cast<double>(k) < z_span) columns.push_back(static_cast<double>(running));
+      if (-z_span + static_cast<double>(k) < z_span) {
+        columns.push_back(static_cast<double>(running));
+        out.column_z.push_back(-z_span + static_cast<double>(k));
+        out.column_counts.push_back(running);
+      }
     }
     std::sort(columns.begin(), columns.end());
   }

@@ -1,0 +1,45 @@
+// `rodd` without --batch: the TCP daemon. It resolves where the run starts exactly as batch
+// mode does (--config, --data-dir, --restart never|auto|PATH, --threads), then serves the
+// protocol of proto/PROTOCOL.md on --bind:--port while the simulation thread runs the colony
+// (sim_runner.hpp), autosaving every --autosave-every time units, until `shutdown`, SIGTERM or
+// SIGINT (checkpoint, exit 0) or --max-walltime (checkpoint, exit 75). server/DAEMON.md is the
+// user's guide.
+//
+// `rodd --batch --replay JOURNAL`: replays a steered run from its config and command journal
+// and prints its state hash (journal.hpp).
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "batch_command.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace rods::server {
+
+struct DaemonOptions {
+  std::string bind = "127.0.0.1";
+  int port = 0;                       // 0: a free port, written to the endpoint file
+  bool start_paused = false;          // a fresh run waits for resume/advance
+  double idle_timeout_s = 600.0;
+  double write_timeout_s = 30.0;
+  int max_clients = 64;
+  std::string replay;                 // --batch --replay JOURNAL
+};
+
+inline constexpr int kExitUnavailable = 69;  // EX_UNAVAILABLE: cannot listen on --bind/--port
+
+// Adds --bind, --port, --paused, --idle-timeout, --write-timeout, --max-clients, --replay.
+void add_daemon_options(CLI::App& app, DaemonOptions& options);
+
+// Runs the daemon; returns the process exit code (exit_codes.hpp).
+int run_daemon(const BatchCommand& run, const DaemonOptions& daemon);
+
+// Replays `journal` from the config (--config, else run.toml beside the journal, else the
+// defaults) to --until, or to the step of its last entry; prints `state_hash=<hex>` on `out`.
+int run_replay(const BatchCommand& run, const std::string& journal, std::ostream& out);
+
+}  // namespace rods::server

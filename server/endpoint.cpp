@@ -1,0 +1,109 @@
+#include "endpoint.hpp"
+
+#include <fcntl.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <boost/asio/ip/address.hpp>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "rods/checkpoint.hpp"
+#include "rods/proto/json.hpp"
+#include "rods/proto/limits.hpp"
+
+namespace rods::server {
+
+namespace {
+
+void write_atomically(const std::string& path, const std::string& text) {
+  try {
+    write_file_atomically(path, text);
+  } catch (const CheckpointWriteError& err) {
+    throw std::runtime_error(err.what());
+  }
+}
+
+}  // namespace
+
+std::string write_endpoint_files(const std::string& data_dir, const Endpoint& e) {
+  const proto::Json j = {{"host", e.host},
+                         {"port", e.port},
+                         {"pid", static_cast<long>(::getpid())},
+                         {"protocol_version", proto::kProtocolVersion},
+                         {"build", RODS_BUILD_ID},
+                         {"auth", e.auth}};
+  const std::string text = j.dump() + "\n";
+  const std::string path = data_dir + "/rodd.endpoint";
+  write_atomically(path, text);
+  write_atomically(data_dir + "/endpoint.json", text);
+  return path;
+}
+
+void remove_endpoint_files(const std::string& data_dir) {
+  std::error_code ec;
+  std::filesystem::remove(data_dir + "/rodd.endpoint", ec);
+  std::filesystem::remove(data_dir + "/endpoint.json", ec);
+}
+
+std::string create_token_file(const std::string& data_dir) {
+  unsigned char raw[16];
+  const int fd = ::open("/dev/urandom", O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::read(fd, raw, sizeof raw) != static_cast<ssize_t>(sizeof raw)) {
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error(std::string("cannot read /dev/urandom for a token: ") + std::strerror(errno));
+  }
+  ::close(fd);
+  static const char* kHex = "0123456789abcdef";
+  std::string token;
+  for (unsigned char b : raw) {
+    token += kHex[b >> 4];
+    token += kHex[b & 15];
+  }
+  const std::string path = data_dir + "/token";
+  const std::string tmp = data_dir + "/.token.tmp";
+  const int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (out < 0) throw std::runtime_error("cannot create '" + tmp + "': " + std::strerror(errno));
+  ::fchmod(out, 0600);  // whatever the umask
+  const std::string line = token + "\n";
+  const bool ok = ::write(out, line.data(), line.size()) == static_cast<ssize_t>(line.size()) &&
+                  ::fsync(out) == 0;
+  ::close(out);
+  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error("cannot write the token file '" + path + "': " + std::strerror(errno));
+  }
+  return token;
+}
+
+bool is_loopback_address(const std::string& host) {
+  if (host == "localhost") return true;
+  boost::system::error_code ec;
+  const auto address = boost::asio::ip::make_address(host, ec);
+  return !ec && address.is_loopback();
+}
+
+bool notify_systemd(const std::string& state) {
+  const char* socket_path = std::getenv("NOTIFY_SOCKET");
+  if (socket_path == nullptr || socket_path[0] == '\0') return false;
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  const std::size_t len = std::strlen(socket_path);
+  if (len >= sizeof addr.sun_path) return false;
+  std::memcpy(addr.sun_path, socket_path, len);
+  if (addr.sun_path[0] == '@') addr.sun_path[0] = '\0';  // abstract namespace
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  const auto addr_len = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + len);
+  const bool ok = ::sendto(fd, state.data(), state.size(), MSG_NOSIGNAL,
+                           reinterpret_cast<const sockaddr*>(&addr), addr_len) >= 0;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace rods::server
