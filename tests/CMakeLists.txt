@@ -3,19 +3,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# rods_add_gtest(NAME name SOURCES ... [LABELS ...] [LIBS ...] [TIMEOUT s])
+# rods_add_gtest(NAME name SOURCES ... [LABELS ...] [LIBS ...] [TIMEOUT s] [WHOLE])
+# Each TEST becomes its own ctest entry, except with WHOLE: then the binary is one ctest entry,
+# for suites whose tests share one expensive run (a static fixture would be recomputed in every
+# process otherwise).
 function(rods_add_gtest)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LABELS;LIBS" ${ARGN})
+  cmake_parse_arguments(T "WHOLE" "NAME;TIMEOUT" "SOURCES;LABELS;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main rods::build_flags ${T_LIBS})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
-    DISCOVERY_TIMEOUT 60)
+  if(T_WHOLE)
+    add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  else()
+    gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+      DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
-set(RODS_TEST_AREAS engine physics checkpoint proto server e2e CACHE STRING
+set(RODS_TEST_AREAS engine physics checkpoint proto server e2e slurm CACHE STRING
   "test folders to build (a subset speeds up work on one area)")
 foreach(area ${RODS_TEST_AREAS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

@@ -3,4 +3,4 @@ rods_add_gtest(NAME physics_contact_tests
   LABELS physics LIBS rods::engine TIMEOUT 600)
 rods_add_gtest(NAME physics_channel_tests
   SOURCES channel_test.cpp determinism_test.cpp
-  LABELS physics LIBS rods::engine TIMEOUT 900)
+  LABELS physics LIBS rods::engine TIMEOUT 900 WHOLE)
