@@ -4,6 +4,7 @@
 // scenario with 2 threads. Numbers, never assertions: the machine may be shared and noisy.
 #include <sys/resource.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +65,22 @@ void print_phases(const Timed& t) {
   std::printf("\n    neighbour-list rebuilds: %.3f%% of rods per step\n",
               100.0 * static_cast<double>(t.phases.neighbour_rebuilds) /
                   static_cast<double>(t.phases.rod_steps));
+}
+
+// Times `steps` steps at 1 and 2 threads and prints each; returns {1-thread, 2-thread}.
+std::array<Timed, 2> time_one_and_two_threads(World& world, std::int64_t steps) {
+  std::array<Timed, 2> out;
+  for (std::int64_t threads : {1, 2}) {
+    Params p = world.params();
+    p.threads = threads;
+    world.set_params(p);
+    const Timed t = time_steps(world, steps);
+    std::printf("  %lld thread(s): %.3g rod-steps/s (%.1f ns per rod-step, %.0f rods)\n",
+                static_cast<long long>(threads), t.rod_steps_per_s, t.ns_per_rod_step, t.mean_rods);
+    print_phases(t);
+    out[static_cast<std::size_t>(threads - 1)] = t;
+  }
+  return out;
 }
 
 // The standard steady state tiled tiles×tiles into a channel tiles× wider and longer, moving
@@ -136,18 +153,7 @@ int main(int argc, char** argv) {
   World world(params);
   world.run_until(fill_time);
   std::printf("  steady state: %zu rods at t = %g\n", world.state().rods.size(), world.state().time);
-  double two_thread_rate = 0, one_thread_ns = 0;
-  for (std::int64_t threads : {1, 2}) {
-    Params p = world.params();
-    p.threads = threads;
-    world.set_params(p);
-    const Timed t = time_steps(world, timed_steps);
-    std::printf("  %lld thread(s): %.3g rod-steps/s (%.1f ns per rod-step, %.0f rods)\n",
-                static_cast<long long>(threads), t.rod_steps_per_s, t.ns_per_rod_step, t.mean_rods);
-    print_phases(t);
-    if (threads == 2) two_thread_rate = t.rod_steps_per_s;
-    if (threads == 1) one_thread_ns = t.ns_per_rod_step;
-  }
+  const std::array<Timed, 2> standard = time_one_and_two_threads(world, timed_steps);
   const double standard_rods = static_cast<double>(world.state().rods.size());
   const double rss_standard = peak_rss_bytes();
   std::printf("  peak RSS %.1f MiB (%.0f bytes per rod above the %.1f MiB baseline)\n",
@@ -160,25 +166,15 @@ int main(int argc, char** argv) {
     World big = tiled_world(world, 10);
     const double rss_before_big = rss_standard;
     big.run_steps(1000);  // let the tiles' seams relax
-    const std::int64_t big_steps = 2000;
-    for (std::int64_t threads : {1, 2}) {
-      Params p = big.params();
-      p.threads = threads;
-      big.set_params(p);
-      const Timed t = time_steps(big, big_steps);
-      std::printf("  %lld thread(s): %.3g rod-steps/s (%.1f ns per rod-step, %.0f rods)\n",
-                  static_cast<long long>(threads), t.rod_steps_per_s, t.ns_per_rod_step, t.mean_rods);
-      print_phases(t);
-      if (threads == 1) {
-        std::printf("  per-rod cost relative to the standard scenario (1 thread): %.2f\n",
-                    t.ns_per_rod_step / one_thread_ns);
-      }
-    }
+    const std::array<Timed, 2> scaled = time_one_and_two_threads(big, 2000);
+    std::printf("  per-rod cost relative to the standard scenario: %.2f (1 thread), %.2f (2 threads)\n",
+                scaled[0].ns_per_rod_step / standard[0].ns_per_rod_step,
+                scaled[1].ns_per_rod_step / standard[1].ns_per_rod_step);
     const double n_big = static_cast<double>(big.state().rods.size());
     const double rss_big = peak_rss_bytes();
     std::printf("  peak RSS %.1f MiB: %.0f bytes per rod\n", rss_big / 1048576.0,
                 (rss_big - rss_before_big) / n_big);
   }
-  std::printf("rod_steps_per_s=%.0f\n", two_thread_rate);
+  std::printf("rod_steps_per_s=%.0f\n", standard[1].rod_steps_per_s);
   return 0;
 }

@@ -99,6 +99,25 @@ void NeighbourList::find_partners(const std::vector<ContactBody>& bodies, const 
   std::sort(out.begin(), out.end());
 }
 
+void NeighbourList::refresh_mirrors(int threads) {
+  if (mirrors_valid_ && mirror_.size() == partners_.size()) return;
+  mirror_.resize(partners_.size());
+  const std::size_t n = count_.size();
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t* row = partners(i);
+    for (std::int32_t k = 0; k < count_[i]; ++k) {
+      const auto j = static_cast<std::size_t>(row[k]);
+      if (j > i) break;  // sorted: the rest are above i
+      const std::int32_t* other = partners(j);
+      const std::int32_t* at =
+          std::lower_bound(other, other + count_[j], static_cast<std::int32_t>(i));
+      mirror_[i * capacity_ + static_cast<std::size_t>(k)] = static_cast<std::int32_t>(at - other);
+    }
+  }
+  mirrors_valid_ = true;
+}
+
 void NeighbourList::ensure_capacity(std::size_t needed) {
   if (needed <= capacity_) return;
   std::size_t grown = capacity_;
@@ -112,6 +131,7 @@ void NeighbourList::ensure_capacity(std::size_t needed) {
 }
 
 void NeighbourList::rebuild_all(const std::vector<ContactBody>& bodies, double skin, int threads) {
+  mirrors_valid_ = false;
   const std::size_t n = bodies.size();
   count_.assign(n, 0);
   motion_bound_.assign(n, 0.0);
@@ -143,6 +163,7 @@ void NeighbourList::rebuild_all(const std::vector<ContactBody>& bodies, double s
 }
 
 void NeighbourList::insert_partner(std::size_t i, std::int32_t j) {
+  mirrors_valid_ = false;
   ensure_capacity(static_cast<std::size_t>(count_[i]) + 1);
   std::int32_t* row = &partners_[i * capacity_];
   std::int32_t* end = row + count_[i];
@@ -154,6 +175,7 @@ void NeighbourList::insert_partner(std::size_t i, std::int32_t j) {
 }
 
 void NeighbourList::erase_partner(std::size_t i, std::int32_t j) {
+  mirrors_valid_ = false;
   std::int32_t* row = &partners_[i * capacity_];
   std::int32_t* end = row + count_[i];
   std::int32_t* at = std::lower_bound(row, end, j);
@@ -212,6 +234,7 @@ std::size_t NeighbourList::update(const std::vector<ContactBody>& bodies, double
     std::copy(fresh.begin(), fresh.end(), &partners_[i * capacity_]);
     count_[i] = static_cast<std::int32_t>(fresh.size());
     motion_bound_[i] = 0.0;
+    mirrors_valid_ = false;
   }
   return due.size();
 }
@@ -266,6 +289,7 @@ void NeighbourList::remap(const std::vector<std::int32_t>& new_index,
   }
   partners_.swap(rows);
   count_.swap(counts);
+  mirrors_valid_ = false;
   motion_bound_.swap(bound);
   capacity_ = cap;
 }

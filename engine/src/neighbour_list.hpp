@@ -41,6 +41,17 @@ class NeighbourList {
   const std::int32_t* partners(std::size_t i) const { return &partners_[i * capacity_]; }
   std::int32_t partner_count(std::size_t i) const { return count_[i]; }
   std::size_t capacity() const { return capacity_; }
+  // Index of the first partner above i in row i (rows are sorted).
+  std::int32_t first_above(std::size_t i) const {
+    const std::int32_t* row = partners(i);
+    std::int32_t k = count_[i];
+    while (k > 0 && static_cast<std::size_t>(row[k - 1]) > i) --k;
+    return k;
+  }
+  // For each slot (i, k) with partner j < i: the slot of i in row j, so a pair evaluated once
+  // from its lower rod can be read from the higher one. Valid after refresh_mirrors().
+  const std::int32_t* mirrors(std::size_t i) const { return &mirror_[i * capacity_]; }
+  void refresh_mirrors(int threads);
   double motion_bound(std::size_t i) const { return motion_bound_[i]; }
 
  private:
@@ -55,6 +66,8 @@ class NeighbourList {
   std::vector<std::int32_t> partners_;   // size × capacity_, row i sorted ascending
   std::vector<std::int32_t> count_;
   std::vector<double> motion_bound_;     // D_i [d]
+  std::vector<std::int32_t> mirror_;     // size × capacity_, see mirrors()
+  bool mirrors_valid_ = false;
 };
 
 }  // namespace rods

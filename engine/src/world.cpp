@@ -32,6 +32,7 @@ struct World::Impl {
   NeighbourList neighbours;
   std::vector<ContactBody> bodies;       // hot copy, rebuilt in the drift phase
   std::vector<double> growth_factor;     // exp(a_g dt) per rod, for growth_factor_dt
+  std::vector<RodContact> pair_contacts;  // per list slot (i, k) with partner j > i
   double growth_factor_dt = -1.0;
   VirialField virial;
   Observables latest;
@@ -121,8 +122,8 @@ struct World::Impl {
     }
   }
 
-  // Phase 3: every rod sums its own contacts in ascending partner id, each pair evaluated with
-  // the lower id first so both sides see the same bits; walls; drag; second half kick.
+  // Phase 3: each pair evaluated once, lower id first (so the force is bitwise antisymmetric);
+  // then every rod sums its own contacts in ascending partner id; walls; drag; second kick.
   void forces_and_kick(bool record_virial, bool kick = true) {
     RodStore& r = state.rods;
     const std::size_t n = r.size();
@@ -136,14 +137,14 @@ struct World::Impl {
     double max_overlap = 0.0;
     std::int64_t crossings = 0;
     int non_finite = 0;
+    // (a) Each pair once, lower index (= lower id) first, into the slot of the lower rod's row.
+    const std::size_t capacity = neighbours.capacity();
+    pair_contacts.resize(n * capacity);
+    neighbours.refresh_mirrors(threads());
 #pragma omp parallel for schedule(static) num_threads(threads()) \
-    reduction(max : max_overlap) reduction(+ : crossings, non_finite)
+    reduction(max : max_overlap) reduction(+ : crossings)
     for (std::size_t i = 0; i < n; ++i) {
       const ContactBody& bi = bodies[i];
-      const Vec2 ri{bi.x, bi.z};
-      Vec2 force;
-      double torque = 0.0;
-      double wxx = 0.0, wxz = 0.0, wzx = 0.0, wzz = 0.0;
       const std::int32_t* partners = neighbours.partners(i);
       const std::int32_t count = neighbours.partner_count(i);
       // Storage is in id order, so partners are scattered in memory: fetch the partners of a
@@ -155,11 +156,33 @@ struct World::Impl {
           __builtin_prefetch(&bodies[static_cast<std::size_t>(ahead[k])]);
         }
       }
+      for (std::int32_t k = neighbours.first_above(i); k < count; ++k) {
+        const RodContact c = rod_contact(bi, bodies[static_cast<std::size_t>(partners[k])], rod_law);
+        pair_contacts[i * capacity + static_cast<std::size_t>(k)] = c;
+        if (!c.touching) continue;
+        max_overlap = std::max(max_overlap, c.overlap);
+        if (c.crossing) crossings += 1;
+      }
+    }
+    // (b) Each rod sums its contacts in ascending partner id (j < i: the partner's slot, −F),
+    // then walls, drag and the second half kick.
+#pragma omp parallel for schedule(static) num_threads(threads()) \
+    reduction(max : max_overlap) reduction(+ : non_finite)
+    for (std::size_t i = 0; i < n; ++i) {
+      const ContactBody& bi = bodies[i];
+      const Vec2 ri{bi.x, bi.z};
+      Vec2 force;
+      double torque = 0.0;
+      double wxx = 0.0, wxz = 0.0, wzx = 0.0, wzz = 0.0;
+      const std::int32_t* partners = neighbours.partners(i);
+      const std::int32_t* mirrors = neighbours.mirrors(i);
+      const std::int32_t count = neighbours.partner_count(i);
       for (std::int32_t k = 0; k < count; ++k) {
         const auto j = static_cast<std::size_t>(partners[k]);
         const bool i_is_low = i < j;
-        const RodContact c = i_is_low ? rod_contact(bi, bodies[j], rod_law)
-                                      : rod_contact(bodies[j], bi, rod_law);
+        const RodContact& c = i_is_low
+            ? pair_contacts[i * capacity + static_cast<std::size_t>(k)]
+            : pair_contacts[j * capacity + static_cast<std::size_t>(mirrors[k])];
         if (!c.touching) continue;
         const Vec2 f = i_is_low ? c.force : -c.force;
         const Vec2 arm = c.point - ri;
@@ -171,8 +194,6 @@ struct World::Impl {
           wzx += arm.z * f.x;
           wzz += arm.z * f.z;
         }
-        max_overlap = std::max(max_overlap, c.overlap);
-        if (c.crossing && i_is_low) crossings += 1;
       }
       double wall_fx = 0.0;
       const int caps = bi.h > 0.0 ? 2 : 1;
