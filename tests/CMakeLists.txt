@@ -23,7 +23,7 @@ function(rods_add_gtest)
   endif()
 endfunction()
 
-set(RODS_TEST_AREAS engine physics checkpoint proto server e2e slurm CACHE STRING
+set(RODS_TEST_AREAS engine physics checkpoint proto server e2e slurm recording CACHE STRING
   "test folders to build (a subset speeds up work on one area)")
 foreach(area ${RODS_TEST_AREAS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
