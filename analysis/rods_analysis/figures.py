@@ -83,62 +83,94 @@ def _scale_title(scale_name: str) -> str:
 # --------------------------------------------------------------------------------------------
 
 
+# Q in a channel that stays ordered differs from 1 by 10⁻⁸…10⁻³: on a linear axis every
+# value sits on the top line. Where all values lie above this, Q is drawn as 1 − Q on a log
+# axis (the label says so); otherwise as Q.
+kQLogBelow = 0.99
+
+
+def _use_gap(q_values) -> bool:
+    q = np.asarray([v for v in np.ravel(q_values) if np.isfinite(v)])
+    return q.size > 0 and float(q.min()) > kQLogBelow and float(q.max()) < 1.0
+
+
+def _q_label(gap: bool, what: str = "Q") -> str:
+    return f"1 − {what} [1] (log axis)" if gap else f"{what} [1]"
+
+
+def _q_vs(ax_lin, ax_gap, groups, xname, xlabel, legend_title, marker):
+    """Q (linear) and 1 − Q (log) against a parameter; groups: [(label, points), ...]."""
+    for (label, sel), c in zip(groups, _colors(len(groups))):
+        x = [getattr(p, xname) for p in sel]
+        m = np.array([p.values["Q"].mean for p in sel])
+        e = np.array([p.values["Q"].err for p in sel])
+        ax_lin.errorbar(x, m, yerr=e, marker=marker, capsize=3, color=c, label=label)
+        ax_gap.errorbar(x, 1.0 - m, yerr=e, marker=marker, capsize=3, color=c, label=label)
+    ax_gap.set_yscale("log")
+    ax_lin.set_ylabel("time-averaged nematic order ⟨Q⟩ [1]")
+    ax_gap.set_ylabel("distance from perfect order 1 − ⟨Q⟩ [1]")
+    for ax in (ax_lin, ax_gap):
+        ax.set_xlabel(xlabel)
+        if groups:
+            ax.legend(title=legend_title)
+        else:
+            _note(ax, "no scan runs")
+
+
 def q_vs_ell0(points: Sequence[ScanPoint], out_dir: str, scale_name: str) -> str:
-    fig, ax = plt.subplots()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
     pts = [p for p in points if p.mu == 0.0]
-    a_values = sorted({p.a for p in pts})
-    for a, c in zip(a_values, _colors(len(a_values))):
-        sel = sorted((p for p in pts if p.a == a), key=lambda p: p.ell0)
-        ax.errorbar([p.ell0 for p in sel], [p.values["Q"].mean for p in sel],
-                    yerr=[p.values["Q"].err for p in sel], marker="o", capsize=3, color=c,
-                    label=f"a = {a:g} /time")
-    if not pts:
-        _note(ax, "no μ = 0 scan runs")
-    ax.set_xlabel("mean birth length ℓ0 [d]")
-    ax.set_ylabel("time-averaged nematic order ⟨Q⟩ [1]")
+    groups = [
+        (f"a = {a:g} /time", sorted((p for p in pts if p.a == a), key=lambda p: p.ell0))
+        for a in sorted({p.a for p in pts})
+    ]
+    _q_vs(ax, ax2, groups, "ell0", "mean birth length ℓ0 [d]", "growth rate", "o")
     ax.set_title("Order against rod length at μ = 0" + _scale_title(scale_name))
-    if a_values:
-        ax.legend(title="growth rate")
+    ax2.set_title("The same, as 1 − ⟨Q⟩")
     return _save(fig, out_dir, "q_vs_ell0.png")
 
 
 def q_vs_mu(points: Sequence[ScanPoint], out_dir: str, scale_name: str) -> str:
-    fig, ax = plt.subplots()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
     pts = [p for p in points if p.a == 1.0]
     ell0s = sorted({p.ell0 for p in pts if sum(q.ell0 == p.ell0 for q in pts) > 1})
-    for ell0, c in zip(ell0s, _colors(len(ell0s))):
-        sel = sorted((p for p in pts if p.ell0 == ell0), key=lambda p: p.mu)
-        ax.errorbar([p.mu for p in sel], [p.values["Q"].mean for p in sel],
-                    yerr=[p.values["Q"].err for p in sel], marker="s", capsize=3, color=c,
-                    label=f"ℓ0 = {ell0:g} d")
-    if not ell0s:
-        _note(ax, "no μ scan runs")
-    else:
-        ax.legend(title="birth length")
-    ax.set_xlabel("drag μ [1/time]")
-    ax.set_ylabel("time-averaged nematic order ⟨Q⟩ [1]")
+    groups = [
+        (f"ℓ0 = {l:g} d", sorted((p for p in pts if p.ell0 == l), key=lambda p: p.mu)) for l in ell0s
+    ]
+    _q_vs(ax, ax2, groups, "mu", "drag μ [1/time]", "birth length", "s")
     ax.set_title("Order against drag at a = 1" + _scale_title(scale_name))
+    ax2.set_title("The same, as 1 − ⟨Q⟩")
     return _save(fig, out_dir, "q_vs_mu.png")
 
 
 def q_timeseries(laminar: Sequence[LaminarResult], series: Dict[float, tuple], out_dir: str,
                  scale_name: str) -> str:
-    """``series``: μ → (t, Q) of one long run at that μ."""
+    """``series``: μ → (t, Q) of one long run at that μ. Left Q(t) with Q*, right 1 − Q(t)."""
     n = max(len(laminar), 1)
-    fig, axes = plt.subplots(n, 1, figsize=(7.5, 1.9 + 1.6 * n), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(n, 2, figsize=(12, 1.9 + 1.7 * n), sharex=True, squeeze=False,
+                             gridspec_kw={"width_ratios": [3, 2]})
     if not laminar:
         _note(axes[0, 0], "no long runs")
-    for ax, res, c in zip(axes[:, 0], laminar, _colors(len(laminar))):
+        _note(axes[0, 1], "no long runs")
+    for row, res, c in zip(axes, laminar, _colors(len(laminar))):
+        ax, ax2 = row
         t, q = series[res.mu]
-        ax.plot(t, q, lw=0.6, color=c, label=f"μ = {res.mu:g} /time ({res.runs[0]})")
+        ax.plot(t, q, lw=0.6, color=c, label=f"Q(t), μ = {res.mu:g} /time ({res.runs[0]})")
         ax.axhline(res.q_star, color="crimson", ls="--", lw=1,
                    label=f"Q* = {res.q_star:.3g}" + ("" if res.q_star_found else " (fallback)"))
         ax.set_ylabel("Q [1]")
         lo = min(float(np.min(q)), res.q_star)
         ax.set_ylim(max(0.0, lo - 0.05 * (1.0 - lo) - 1e-3), 1.0 + 0.02 * (1.0 - lo) + 1e-4)
         ax.legend(loc="lower left")
-    axes[-1, 0].set_xlabel("time t [time]")
+        gap = np.clip(1.0 - q, 1e-16, None)
+        ax2.semilogy(t, gap, lw=0.5, color=c, label=f"1 − Q(t), μ = {res.mu:g}")
+        ax2.axhline(1.0 - res.q_star, color="crimson", ls="--", lw=1, label="1 − Q*")
+        ax2.set_ylabel("1 − Q [1]")
+        ax2.legend(loc="lower right")
+    for ax in axes[-1]:
+        ax.set_xlabel("time t [time]")
     axes[0, 0].set_title("Nematic order Q(t) of the long runs" + _scale_title(scale_name))
+    axes[0, 1].set_title("Distance from perfect order, log axis")
     return _save(fig, out_dir, "q_timeseries.png")
 
 
@@ -217,6 +249,15 @@ def _stage_shading(ax, t, mu):
             ax.axvspan(t[a], t[b], color="0.92", lw=0)
 
 
+def _stage_means(ax, cycle: CycleResult, name: str) -> None:
+    """Each stage's average (after its settle time) as a black segment over the stage."""
+    change = np.flatnonzero(np.abs(np.diff(cycle.mu)) > 1e-9) + 1
+    bounds = np.concatenate(([0], change, [cycle.mu.size - 1]))
+    for k, (stage, (a, b)) in enumerate(zip(cycle.stages, zip(bounds[:-1], bounds[1:]))):
+        ax.hlines(stage.values[name].mean, cycle.t[a] + cycle.settle, cycle.t[b], color="k", lw=1.5,
+                  label="stage average" if k == 0 else None)
+
+
 def cycle_stress(cycle: Optional[CycleResult], out_dir: str, scale_name: str) -> str:
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True,
                              gridspec_kw={"height_ratios": [1, 2, 2]})
@@ -234,6 +275,7 @@ def cycle_stress(cycle: Optional[CycleResult], out_dir: str, scale_name: str) ->
         ):
             _stage_shading(ax, t, mu)
             ax.plot(t, cycle.series[name], lw=0.5, color=c, label=f"{label}(t), channel-wide")
+            _stage_means(ax, cycle, name)
             ax.set_ylabel(f"{label} [{kStressUnit}]")
             ax.legend(loc="lower right")
     axes[-1].set_xlabel("time t [time]")
@@ -243,30 +285,32 @@ def cycle_stress(cycle: Optional[CycleResult], out_dir: str, scale_name: str) ->
 
 
 def columns_sigma_xx(cycle: Optional[CycleResult], out_dir: str, scale_name: str) -> str:
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True,
+                             gridspec_kw={"height_ratios": [1, 2, 2]})
     if cycle is None:
-        _note(ax1, "no cycle run")
-        _note(ax2, "no cycle run")
+        for ax in axes:
+            _note(ax, "no cycle run")
     else:
         t, mu = cycle.t, cycle.mu
+        axes[0].plot(t, mu, color="k", lw=1.2, label="μ(t)")
+        axes[0].set_ylabel("μ [1/time]")
+        axes[0].legend(loc="upper right")
+        ax1, ax2 = axes[1], axes[2]
         for ax in (ax1, ax2):
             _stage_shading(ax, t, mu)
-        ax1.plot(t, cycle.series["n_columns"], lw=0.6, color="tab:green", label="N_c(t) (median over lines)")
+        if "n_columns_q1" in cycle.series and "n_columns_q3" in cycle.series:
+            ax1.fill_between(t, cycle.series["n_columns_q1"], cycle.series["n_columns_q3"],
+                             color="tab:green", alpha=0.25, lw=0, label="quartiles over lines")
+        ax1.plot(t, cycle.series["n_columns"], lw=0.6, color="tab:green", label="N_c(t), median over lines")
         ax1.set_ylabel("column count N_c [1]")
-        ax2.plot(t, cycle.series["sigma_paper_xx"], lw=0.6, color="tab:blue", label="⟨σ_xx⟩(t)")
+        ax1.legend(loc="lower right")
+        ax2.plot(t, cycle.series["sigma_paper_xx"], lw=0.5, color="tab:blue", label="⟨σ_xx⟩(t)")
+        _stage_means(ax2, cycle, "sigma_paper_xx")
         ax2.set_ylabel(f"⟨σ_xx⟩ [{kStressUnit}]")
-        for ax in (ax1, ax2):
-            tw = ax.twinx()
-            tw.plot(t, mu, color="k", lw=0.8, alpha=0.5, label="μ(t)")
-            tw.set_ylabel("μ [1/time]")
-            tw.grid(False)
-            h1, l1 = ax.get_legend_handles_labels()
-            h2, l2 = tw.get_legend_handles_labels()
-            ax.legend(h1 + h2, l1 + l2, loc="lower right")
-    for ax in (ax1, ax2):
-        ax.set_xlabel("time t [time]")
-    ax1.set_title("Columns across the channel" + _scale_title(scale_name))
-    ax2.set_title("Transverse stress (bands: alternate μ stages)")
+        ax2.legend(loc="lower right")
+    axes[-1].set_xlabel("time t [time]")
+    axes[0].set_title("Columns across the channel beside the transverse stress over the cycle"
+                      + _scale_title(scale_name))
     return _save(fig, out_dir, "columns_sigma_xx.png")
 
 
@@ -283,6 +327,10 @@ def stress_vs_mu_branches(cycle: Optional[CycleResult], out_dir: str, scale_name
             _note(ax, "no cycle run")
         else:
             mu, um, ue, dm, de = branches(cycle, name)
+            if name == "Q" and _use_gap(np.concatenate((um, dm))):
+                um, dm = 1.0 - um, 1.0 - dm
+                ax.set_yscale("log")
+                label = "1 − ⟨Q⟩ [1] (log axis)"
             ax.errorbar(mu, um, yerr=ue, marker="^", capsize=3, color="tab:red", label="up branch (μ rising)")
             ax.errorbar(mu, dm, yerr=de, marker="v", capsize=3, color="tab:blue", ls="--",
                         label="down branch (μ falling)")
@@ -328,36 +376,41 @@ def local_pressure_pdfs(results: Sequence[PressureResult], out_dir: str, scale_n
 
 def q_vs_stress(sets: Sequence[ScatterSet], out_dir: str, scale_name: str) -> str:
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    gap = _use_gap(np.concatenate([s.q for s in sets])) if sets else False
     for s, c in zip(sets, _colors(len(sets))):
-        ax1.plot(s.sigma_xx, s.q, ".", ms=2, alpha=0.5, color=c, label=f"μ = {s.mu:g}")
-        ax2.plot(s.sigma_zz, s.q, ".", ms=2, alpha=0.5, color=c, label=f"μ = {s.mu:g}")
+        y = np.clip(1.0 - s.q, 1e-16, None) if gap else s.q
+        ax1.plot(s.sigma_xx, y, ".", ms=2, alpha=0.5, color=c, label=f"μ = {s.mu:g}")
+        ax2.plot(s.sigma_zz, y, ".", ms=2, alpha=0.5, color=c, label=f"μ = {s.mu:g}")
+    if gap:
+        ax1.set_yscale("log")
     for ax, comp in ((ax1, "xx"), (ax2, "zz")):
         if not sets:
             _note(ax, "no long runs")
         else:
             ax.legend(markerscale=5)
         ax.set_xlabel(f"channel-wide ⟨σ_{comp}⟩ [{kStressUnit}]")
-    ax1.set_ylabel("nematic order Q [1]")
+    ax1.set_ylabel("nematic order " + _q_label(gap))
     ax1.set_title("Order against transverse stress" + _scale_title(scale_name))
     ax2.set_title("Order against longitudinal stress")
     return _save(fig, out_dir, "q_vs_stress.png")
 
 
 def pressure_profile(profiles: Sequence[ProfileResult], out_dir: str, scale_name: str) -> str:
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    fig, ax = plt.subplots(figsize=(11, 4.8))
     for p, c in zip(profiles, _colors(len(profiles))):
         ax.errorbar(p.z, p.p_zz, yerr=p.err, fmt="o", ms=4, capsize=2, color=c,
                     label=f"μ = {p.mu:g}: −⟨σ_zz⟩(z) ({p.run})")
         z = np.linspace(-p.half_length, p.half_length, 200)
         ax.plot(z, p.continuum(z, inertia=True), "-", color=c, lw=1.2,
-                label=f"  continuum ½ρa(a+μ)(L²−z²)/2, ρ = {p.rho:.3g}")
+                label=f"  continuum ½ρa(a+μ)(L²−z²) / 2, ρ = {p.rho:.3g}")
         if p.mu > 0:
             ax.plot(z, p.continuum(z, inertia=False), ":", color=c, lw=1,
-                    label="  overdamped ½ρμa(L²−z²)/2")
+                    label="  overdamped ½ρμa(L²−z²) / 2")
     if not profiles:
         _note(ax, "no stress grids recorded")
     else:
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5),
+                  title="points: measured; lines: continuum\n(Love stress / 2 = paper)")
     ax.set_xlabel("position along the channel z [d]")
     ax.set_ylabel(f"longitudinal pressure −⟨σ_zz⟩ [{kStressUnit}]")
     ax.set_title("Pressure profile against the aligned-rod continuum (paper normalization)"

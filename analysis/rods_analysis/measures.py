@@ -121,9 +121,10 @@ class CycleResult:
     settle: float
 
 
-def _cycle_window(run: Run, spec: RunSpec):
+def _cycle_window(run: Run, spec: RunSpec, extra: Sequence[str] = ()):
     keep = window(run, spec)
-    return run.t[keep], run["mu"][keep], {k: run[k][keep] for k in kAveraged}
+    names = list(kAveraged) + [k for k in extra if k in run.series]
+    return run.t[keep], run["mu"][keep], {k: run[k][keep] for k in names}
 
 
 def cycle_result(pairs: Sequence[Tuple[RunSpec, Run]]) -> Optional[CycleResult]:
@@ -147,7 +148,7 @@ def cycle_result(pairs: Sequence[Tuple[RunSpec, Run]]) -> Optional[CycleResult]:
         for mu, direction in order_of
     ]
     spec, run = cycles[0]
-    t, mu, series = _cycle_window(run, spec)
+    t, mu, series = _cycle_window(run, spec, extra=("n_columns_q1", "n_columns_q3"))
     return CycleResult(stages, t, mu, series, spec.name, spec.settle)
 
 

@@ -78,15 +78,17 @@ SCALES: Dict[str, Scale] = {
         field_interval=1.0, snapshot_interval=500.0, autosave_every=100.0,
         n_boot=1000, min_tail=50, profile_mu=(0.0, 0.4, 0.8),
     ),
-    # 25 × 25 holds ~115 rods at ℓ0 = 4 (~5× cheaper than 55 × 55). Stages of 40/a keep ~400
-    # samples per average; the long runs give a few hundred time units of Q(t).
+    # 25 × 25 holds ~115 rods at ℓ0 = 4 (~5× cheaper than 55 × 55). Stages of 30/a keep ~300
+    # samples per average; the long runs give 400 time units of Q(t). About 440 single-core
+    # seconds by the cost model: under 4 min on two free cores, under 15 min even when other
+    # work slows each core by 3× (as measured on the shared development VM).
     "quick": Scale(
-        name="quick", lx=25, lz=25, transient=20, stage=40, seeds=(1,),
-        ell0_scan=(1.5, 2, 3, 4, 6), a_scan=(0.5, 1, 2),
+        name="quick", lx=25, lz=25, transient=15, stage=30, seeds=(1,),
+        ell0_scan=(1.5, 2, 4, 6), a_scan=(0.5, 1, 2),
         mu_scan=(0, 0.2, 0.4, 0.6, 0.8), mu_scan_ell0=(2, 4, 6),
-        cycle_ell0=4, cycle_mu=(0.10, 0.80), cycle_step=0.05, cycle_stage=20,
-        cycle_settle=5, cycle_seeds=(1,),
-        long_ell0=4, long_mu=(0.4, 0.8), long_time=500, long_seeds=(1,),
+        cycle_ell0=4, cycle_mu=(0.10, 0.80), cycle_step=0.05, cycle_stage=15,
+        cycle_settle=4, cycle_seeds=(1,),
+        long_ell0=4, long_mu=(0.4, 0.8), long_time=400, long_seeds=(1,),
         field_interval=0.5, snapshot_interval=0.0, autosave_every=20.0,
         n_boot=200, min_tail=10, profile_mu=(0.0, 0.4, 0.8),
     ),

@@ -114,7 +114,8 @@ class RunFilesTest(unittest.TestCase):
                 self.assertIn(f"seed = {s.seed}\n", text)
             cycle = next(s for s in specs if s.kind == "cycle")
             # Decimal μ values, never 0.15000000000000002.
-            self.assertEqual(lines[cycle.name][2][:2], ["40:mu=0.15", "60:mu=0.2"])
+            t1, t2 = scale.transient + scale.cycle_stage, scale.transient + 2 * scale.cycle_stage
+            self.assertEqual(lines[cycle.name][2][:2], [f"{t1:g}:mu=0.15", f"{t2:g}:mu=0.2"])
             back_scale, back = study.read_study(d)
             self.assertEqual(back_scale, scale)
             self.assertEqual(back, specs)
