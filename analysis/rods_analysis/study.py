@@ -15,8 +15,9 @@ A ``Scale`` fixes the sizes: ``full`` is the real protocol (55 × 55, 1500 time 
 15 minutes on two cores); ``ci`` a few seconds of simulation that only proves the pipeline.
 
 Everything here is pure: ``protocol(scale)`` lists ``RunSpec``s; ``write_runs`` turns them
-into one TOML config per run, ``runs.txt`` (what a cluster needs to run them) and
-``study.json`` (what the analysis needs to read them back).
+into one TOML config per run, ``runs.txt`` (the sweep description that
+deploy/slurm/rods-sweep submits as a Slurm job array) and ``study.json`` (what the analysis
+needs to read them back).
 """
 
 from __future__ import annotations
@@ -273,23 +274,24 @@ def rodd_arguments(spec: RunSpec, config_path: str, data_dir: str, autosave_ever
 def write_runs(specs: Sequence[RunSpec], scale: Scale, directory: str) -> str:
     """Write ``configs/<name>.toml``, ``runs.txt`` and ``study.json`` into ``directory``.
 
-    runs.txt has one line per run, ``name config_path until [--set T:NAME=VALUE ...]`` with the
-    config path relative to ``directory``; the run's data directory is ``runs/<name>`` there,
-    and a run is complete when ``runs/<name>/done`` exists. Returns the path of runs.txt.
+    runs.txt is the cluster's sweep description (deploy/slurm/README.md): one line per run,
+    ``name config until [TIME:NAME=VALUE ...]``, the config path relative to ``directory`` and
+    the extra words the run's ``rodd --set`` changes. Returns the path of runs.txt.
     """
     os.makedirs(os.path.join(directory, kConfigDir), exist_ok=True)
     lines = [
-        f"# rods study, scale {scale.name}: {len(specs)} runs, written by analysis/reproduce.",
-        "# Each line: name config_path until [--set T:NAME=VALUE ...] (paths relative to this file).",
-        "# Run each as: rodd --batch --until UNTIL --config CONFIG --data-dir runs/NAME",
-        f"#   --restart auto --autosave-every {_num(scale.autosave_every)} [--set ...];"
-        " on exit 0 with state_hash= printed, write runs/NAME/done.",
-        "# Then: analysis/reproduce --from-runs DIR (DIR: this file's directory).",
+        f"# rods study, {scale.name} scale: {len(specs)} runs, written by analysis/reproduce.",
+        "# One run per line: name config until [TIME:NAME=VALUE ...] (rodd --set changes);",
+        "# config paths are relative to this file's folder. Run them with",
+        "#   deploy/slurm/rods-sweep submit runs.txt --out OUT  (then: rods-sweep gather OUT)",
+        "# or one by one as rodd --batch --until UNTIL --config CONFIG --data-dir OUT/runs/NAME/data",
+        f"#   --restart auto --autosave-every {_num(scale.autosave_every)} --set TIME:NAME=VALUE ...",
+        "# and analyse with: analysis/reproduce --from-runs OUT",
     ]
     for spec in specs:
         rel = os.path.join(kConfigDir, spec.name + ".toml")
         _write_atomic(os.path.join(directory, rel), config_text(spec))
-        sets = "".join(f" --set {c.option()}" for c in spec.changes)
+        sets = "".join(f" {c.option()}" for c in spec.changes)
         lines.append(f"{spec.name} {rel} {_num(spec.until)}{sets}")
     path = os.path.join(directory, kRunsFile)
     _write_atomic(path, "\n".join(lines) + "\n")

@@ -12,16 +12,13 @@ kRepo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__
 
 
 def parse_runs_txt(path):
-    """{name: (config, until, [--set options])} from runs.txt, as a cluster script would."""
+    """{name: (config, until, [TIME:NAME=VALUE changes])} from runs.txt (deploy/slurm/README.md)."""
     out = {}
     with open(path, encoding="utf-8") as f:
         for line in f:
-            if not line.strip() or line.startswith("#"):
-                continue
-            words = shlex.split(line)
-            name, config, until, rest = words[0], words[1], float(words[2]), words[3:]
-            sets = [rest[i + 1] for i in range(0, len(rest), 2) if rest[i] == "--set"]
-            out[name] = (config, until, sets)
+            words = shlex.split(line.split("#", 1)[0])
+            if words:
+                out[words[0]] = (words[1], float(words[2]), words[3:])
     return out
 
 
@@ -119,6 +116,24 @@ class RunFilesTest(unittest.TestCase):
             back_scale, back = study.read_study(d)
             self.assertEqual(back_scale, scale)
             self.assertEqual(back, specs)
+
+    def test_the_cluster_sweep_accepts_runs_txt(self):
+        # deploy/slurm/rods-sweep check parses a runs file by the rules of its job script and,
+        # where build/bin/rodd exists, loads every config with it (rodd --print-config --config).
+        sweep = os.path.join(kRepo, "deploy", "slurm", "rods-sweep")
+        if not os.access(sweep, os.X_OK):
+            self.skipTest(f"no {sweep}")
+        scale = study.SCALES["quick"]
+        specs = study.protocol(scale)
+        with tempfile.TemporaryDirectory() as d:
+            path = study.write_runs(specs, scale, d)
+            p = subprocess.run([sweep, "check", path], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rows = [ln.split("\t") for ln in p.stdout.splitlines()]
+        self.assertEqual([r[1] for r in rows], [s.name for s in specs])
+        for r, s in zip(rows, specs):
+            self.assertEqual(float(r[3]), s.until)
+            self.assertEqual(r[4].split(), [c.option() for c in s.changes])
 
     def test_read_study_names_the_missing_file(self):
         with tempfile.TemporaryDirectory() as d:
