@@ -15,7 +15,9 @@
 // by SIGKILL), and `flush(true)` before each checkpoint makes every row up to the checkpoint's
 // step durable, so no row a checkpoint covers can be lost. A killed writer leaves its file
 // marked "open for writing"; SWMR readers open it anyway, and the next segment's recorder
-// clears the mark so that any reader can.
+// clears the mark so that any reader can. A segment is set up as .run-<k>.h5.tmp and appears
+// under its name only once it is in SWMR mode, so a kill during set-up leaves no unreadable
+// run-<k>.h5.
 //
 // Layout of a segment (shapes: T rows in time, N rods per frame, padded):
 //

@@ -80,6 +80,8 @@ class File {
 
   hid_t id() const { return file_.get(); }
   const std::string& path() const { return path_; }
+  // After the file was renamed (messages name the new path).
+  void set_path(std::string path) { path_ = std::move(path); }
   // After this no objects or attributes can be created (HDF5 1.10 SWMR), only rows appended.
   void start_swmr_write();
   // Metadata and raw data to the operating system, in SWMR order.

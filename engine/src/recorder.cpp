@@ -281,11 +281,17 @@ struct Recorder::Impl {
     }
   }
 
+  // The segment is built under a temporary name and renamed once it is in SWMR mode and
+  // flushed: a kill while it is being set up (before SWMR) would leave a file marked open that
+  // no reader accepts, so such a file only ever exists as a temporary, removed at the next start.
   void create_file(const World& world) {
+    remove_temporaries();
     const std::vector<std::string> earlier = recorder_segments(options.dir);
     segment = earlier.empty() ? 0 : segment_number(fs::path(earlier.back()).filename().string()) + 1;
     recover_earlier(earlier);
-    file = h5::File::create(options.dir + "/" + segment_name(segment));
+    const std::string final_path = options.dir + "/" + segment_name(segment);
+    const std::string temporary = options.dir + "/." + segment_name(segment) + ".tmp";
+    file = h5::File::create(temporary);
     open = true;
     const hid_t f = file.id();
     const Params& p = world.params();
@@ -319,6 +325,19 @@ struct Recorder::Impl {
     create_lineage(f);
     create_journal(f);
     file.start_swmr_write();
+    file.flush();
+    std::error_code ec;
+    fs::rename(temporary, final_path, ec);
+    if (ec) throw h5::Error("cannot rename '" + temporary + "' to '" + final_path + "': " + ec.message());
+    file.set_path(final_path);
+  }
+
+  void remove_temporaries() const {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(options.dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.starts_with(".run-") && name.ends_with(".h5.tmp")) fs::remove(entry.path(), ec);
+    }
   }
 
   static void write_parameters(hid_t f, const Params& p) {
