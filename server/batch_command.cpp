@@ -167,6 +167,9 @@ std::unique_ptr<Recorder> open_record(const BatchCommand& c, const DataDir& dir,
 
 int run(const BatchCommand& c, std::ostream& out) {
   const auto started = std::chrono::steady_clock::now();
+  // First of all: a SIGTERM or SIGUSR1 that arrives while the run is being set up is kept for
+  // the first step boundary instead of killing the process (their default action).
+  install_signal_handlers();
   if (c.restart.empty()) {
     throw Fail{kExitUsage, "--restart needs auto, never or a checkpoint path"};
   }
@@ -297,7 +300,6 @@ int run(const BatchCommand& c, std::ostream& out) {
   }
   options.schedule = std::move(schedule);
   options.start_step = start_step;
-  install_signal_handlers();  // before the record is opened: a signal from now on is handled
   std::unique_ptr<Autosaver> autosaver;
   std::unique_ptr<Recorder> recorder;
   if (dir) {

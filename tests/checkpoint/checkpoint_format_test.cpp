@@ -74,7 +74,41 @@ TEST(CheckpointFormat, RoundTripKeepsStateParamsAndExtensions) {
   EXPECT_EQ(back.state.sample_origin, ckpt.state.sample_origin);
 }
 
+// A value of the parameter other than its default and within its range.
+ParamValue other_value(const ParamSpec& spec, const ParamValue& now) {
+  switch (spec.type) {
+    case ParamType::kBool: return !std::get<bool>(now);
+    case ParamType::kEnum:
+      return std::string(std::get<std::string>(now) == spec.choices[0] ? spec.choices[1] : spec.choices[0]);
+    case ParamType::kInt: {
+      const std::int64_t v = std::get<std::int64_t>(now);
+      return static_cast<double>(v + 1) <= spec.max ? v + 1 : v - 1;
+    }
+    case ParamType::kReal: {
+      const double v = std::get<double>(now);
+      const double up = v == 0.0 ? std::min(spec.max, 0.015625) : v * 1.0625;
+      return up <= spec.max ? up : v * 0.9375;
+    }
+  }
+  return now;
+}
+
+// Every parameter of the table, each changed on its own (so each passes validation with the
+// others at their defaults), comes back bit for bit. New parameters are covered automatically.
 TEST(CheckpointFormat, EveryParameterRoundTrips) {
+  for (const ParamSpec& spec : param_specs()) {
+    SCOPED_TRACE(std::string(spec.name));
+    Params p;
+    set_param(p, spec.name, other_value(spec, get_param(p, spec.name)));
+    ASSERT_EQ(changed_params(Params{}, p), std::vector<std::string>{std::string(spec.name)});
+    validate(p);
+    const Checkpoint back = checkpoint_from_bytes(checkpoint_bytes(Checkpoint{p, WorldState{}, {}}), "memory");
+    EXPECT_TRUE(changed_params(p, back.params).empty());
+  }
+}
+
+// Many at once, with values that need all 17 digits.
+TEST(CheckpointFormat, ChangedParametersRoundTripTogether) {
   Params p;
   p.Lx = 31.5; p.Lz = 47.25; p.length_includes_caps = false;
   p.a = 1.25; p.ell0 = 3.5; p.growth_rate_cv = 0.05; p.division_length_cv = 0.15;
@@ -86,12 +120,10 @@ TEST(CheckpointFormat, EveryParameterRoundTrips) {
   p.stress_grid_nz = 9; p.profile_bins = 33; p.threads = 3;
   p.snapshot_interval = 2.5; p.field_interval = 0.5;
   validate(p);
-  // Every parameter of the table differs from its default, so each one is exercised.
-  ASSERT_EQ(changed_params(Params{}, p).size(), param_specs().size());
-  Checkpoint ckpt{p, WorldState{}, {}};
-  const Checkpoint back = checkpoint_from_bytes(checkpoint_bytes(ckpt), "memory");
-  EXPECT_TRUE(changed_params(p, back.params).empty()) << changed_params(p, back.params).front();
+  const Checkpoint back = checkpoint_from_bytes(checkpoint_bytes(Checkpoint{p, WorldState{}, {}}), "memory");
+  EXPECT_TRUE(changed_params(p, back.params).empty());
   EXPECT_EQ(back.params.mu, p.mu);  // bit for bit
+  EXPECT_EQ(back.params.seed, p.seed);
 }
 
 TEST(CheckpointFormat, PayloadUnder200BytesPerRod) {
@@ -286,11 +318,28 @@ TEST_F(CheckpointCorruption, SealedGarbagePayloadDoesNotDecode) {
   const std::size_t h = header_bytes(good_);
   std::string b = good_.substr(0, h) + std::string(500, '\x07');
   reseal(b);
-  expect_rejected(b, CheckpointErrorKind::kCorruptPayload, "payload does not decode", "garbage");
+  expect_rejected(b, CheckpointErrorKind::kCorruptPayload, "not start with a Boost binary archive",
+                  "garbage");
   // A payload cut short of its last field, with valid checksums.
   std::string cut = good_.substr(0, good_.size() - 4);
   reseal(cut);
   expect_rejected(cut, CheckpointErrorKind::kCorruptPayload, "payload does not decode", "short payload");
+}
+
+// A length field that passed the checksum but promises more than the payload holds is refused
+// before anything is allocated.
+TEST_F(CheckpointCorruption, ImpossibleLengthIsRefusedBeforeAllocating) {
+  // The id column's length follows the column count 15 (u32) of the rod store.
+  const std::uint64_t n = sample_checkpoint().state.rods.size();
+  std::string pattern("\x0f\0\0\0", 4);
+  for (int k = 0; k < 8; ++k) pattern += static_cast<char>((n >> (8 * k)) & 0xffu);
+  std::string b = good_;
+  const std::size_t at = b.find(pattern, header_bytes(b));
+  ASSERT_NE(at, std::string::npos);
+  put_u64_at(b, at + 4, 0x0707070707070707ull);
+  reseal(b);
+  expect_rejected(b, CheckpointErrorKind::kCorruptPayload, "runs past the end of the payload",
+                  "huge column");
 }
 
 TEST_F(CheckpointCorruption, RecordedHashMustMatch) {
