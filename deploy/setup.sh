@@ -9,6 +9,7 @@ packages=(
   libcli11-dev librandom123-dev libxxhash-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py
   netcat-openbsd procps
+  slurmctld slurmd slurm-client
 )
 missing=()
 for p in "${packages[@]}"; do
