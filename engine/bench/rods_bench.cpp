@@ -3,6 +3,10 @@
 // (~50 000 rods). Prints a report; the last line is `rod_steps_per_s=<n>` for the standard
 // scenario with 2 threads. Numbers, never assertions: the machine may be shared and noisy.
 #include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
 
 #include <array>
 #include <chrono>
@@ -12,6 +16,8 @@
 #include <cstring>
 #include <string>
 
+#include "recording_bench.hpp"
+#include "rods/checkpoint.hpp"
 #include "rods/world.hpp"
 
 namespace {
@@ -65,6 +71,35 @@ void print_phases(const Timed& t) {
   std::printf("\n    neighbour-list rebuilds: %.3f%% of rods per step\n",
               100.0 * static_cast<double>(t.phases.neighbour_rebuilds) /
                   static_cast<double>(t.phases.rod_steps));
+}
+
+// Checkpoint cost: encode in memory, durable write (temp file, fsync, rename, directory fsync),
+// read and check, for this world. Best of three, as the first write also pays page faults.
+void report_checkpoint_cost(const World& world) {
+  char dir_template[] = "/tmp/rods-bench-XXXXXX";
+  const char* dir = mkdtemp(dir_template);
+  if (dir == nullptr) return;
+  const std::string path = std::string(dir) + "/bench.rods";
+  auto seconds_of = [](auto&& f) {
+    double best = 1e300;
+    for (int k = 0; k < 3; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      f();
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+  };
+  const rods::Checkpoint c = rods::make_checkpoint(world);
+  std::size_t bytes = 0;
+  const double encode = seconds_of([&] { bytes = rods::checkpoint_bytes(c).size(); });
+  const double write = seconds_of([&] { rods::write_checkpoint(path, c); });
+  const double read = seconds_of([&] { (void)rods::read_checkpoint(path); });
+  const double n = static_cast<double>(world.state().rods.size());
+  std::printf("  checkpoint: %.0f bytes (%.0f bytes per rod); encode %.1f ms, durable write %.1f ms, "
+              "read+check %.1f ms\n", static_cast<double>(bytes), static_cast<double>(bytes) / n,
+              1e3 * encode, 1e3 * write, 1e3 * read);
+  std::remove(path.c_str());
+  rmdir(dir);
 }
 
 // Times `steps` steps at 1 and 2 threads and prints each; returns {1-thread, 2-thread}.
@@ -154,11 +189,14 @@ int main(int argc, char** argv) {
   world.run_until(fill_time);
   std::printf("  steady state: %zu rods at t = %g\n", world.state().rods.size(), world.state().time);
   const std::array<Timed, 2> standard = time_one_and_two_threads(world, timed_steps);
+  report_checkpoint_cost(world);
   const double standard_rods = static_cast<double>(world.state().rods.size());
   const double rss_standard = peak_rss_bytes();
   std::printf("  peak RSS %.1f MiB (%.0f bytes per rod above the %.1f MiB baseline)\n",
               rss_standard / 1048576.0, (rss_standard - rss_baseline) / standard_rods,
               rss_baseline / 1048576.0);
+
+  report_recording_cost(world, 5 * timed_steps / 4);  // 5 time units at the default dt
 
   if (scaling) {
     std::printf("scaling scenario: the steady state tiled 10×10 (channel 550 × 550, k_n × 100, "
@@ -170,6 +208,7 @@ int main(int argc, char** argv) {
     std::printf("  per-rod cost relative to the standard scenario: %.2f (1 thread), %.2f (2 threads)\n",
                 scaled[0].ns_per_rod_step / standard[0].ns_per_rod_step,
                 scaled[1].ns_per_rod_step / standard[1].ns_per_rod_step);
+    report_checkpoint_cost(big);
     const double n_big = static_cast<double>(big.state().rods.size());
     const double rss_big = peak_rss_bytes();
     std::printf("  peak RSS %.1f MiB: %.0f bytes per rod\n", rss_big / 1048576.0,
