@@ -17,6 +17,7 @@
 #include "param_json.hpp"
 #include "request_handler.hpp"
 #include "rods/checkpoint.hpp"
+#include "rods/recorder.hpp"
 #include "rods/world.hpp"
 #include "schedule.hpp"
 #include "signals.hpp"
@@ -72,6 +73,7 @@ struct Start {
   DaemonState daemon;
   bool has_daemon_state = false;
   std::string source;       // checkpoint path; "" for a fresh run
+  std::string recorder_cursor;  // the HDF5 record's cursor stored in the checkpoint
 };
 
 Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
@@ -145,6 +147,9 @@ Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
   if (!c.config_path.empty() && run_toml) check_config_matches(config, *run_toml, dir.run_params_path());
   Params params = ckpt->params;
   apply_threads(params, c, config);
+  if (auto it = ckpt->extensions.find(kRecorderExtension); it != ckpt->extensions.end()) {
+    start.recorder_cursor = it->second;
+  }
   if (auto it = ckpt->extensions.find(kDaemonStateExtension); it != ckpt->extensions.end()) {
     try {
       start.daemon = DaemonState::decode(it->second);
@@ -261,8 +266,33 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   ro.start_paused = d.start_paused;
   if (c.until > 0) ro.pause_at = c.until;
 
+  // The HDF5 record: a new segment from this boundary (rods/recorder.hpp).
+  std::unique_ptr<Recorder> recorder;
+  try {
+    RecorderOptions record;
+    record.dir = dir->path();
+    record.restart_from = start.source;
+    record.flush_every_s = c.record_flush_every_s;
+    recorder = std::make_unique<Recorder>(record, world, start.recorder_cursor);
+  } catch (const RecorderError& err) {
+    throw Fail{kExitCantCreate, err.what()};
+  }
+  for (const std::string& path : recorder->recovered()) {
+    spdlog::warn("{} was left open by a killed writer: marked closed", path);
+  }
+  spdlog::info("recording to {} (segment {})", recorder->path(), recorder->segment());
+
   CheckpointWriter writer(dir->checkpoints());
   SimRunner runner(std::move(world), ro, &writer, journal.get(), std::move(start.daemon));
+  Recorder* rec = recorder.get();
+  runner.after_step([rec](const World& w) { rec->after_step(w); });
+  runner.add_extensions([rec](std::map<std::string, std::string>& extensions) {
+    rec->flush(/*durable=*/true);  // every row the checkpoint covers is on disk first
+    extensions[kRecorderExtension] = rec->cursor();
+  });
+  runner.on_journal([rec](std::int64_t step, double time, const std::string& line) {
+    rec->record_command(step, time, line);
+  });
 
   HandlerConfig hc;
   hc.auth_required = auth;
@@ -310,7 +340,13 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   }
   notify_systemd("STOPPING=1");
   runner.request_stop();  // when io ended first (it never should)
-  const int code = runner.join();
+  int code = runner.join();
+  try {
+    recorder->close();
+  } catch (const RecorderError& err) {
+    spdlog::error("closing the record: {}", err.what());
+    if (code == kExitOk) code = kExitCantCreate;
+  }
   remove_endpoint_files(dir->path());
   spdlog::info("rodd exits with status {}", code);
   return code;

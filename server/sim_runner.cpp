@@ -97,6 +97,10 @@ void SimRunner::add_extensions(std::function<void(std::map<std::string, std::str
   extensions_ = std::move(provider);
 }
 
+void SimRunner::on_journal(std::function<void(std::int64_t, double, const std::string&)> hook) {
+  journal_hook_ = std::move(hook);
+}
+
 void SimRunner::start() {
   thread_ = std::thread([this] { run(); });
 }
@@ -142,9 +146,19 @@ Json SimRunner::stamp(Json result) const {
 }
 
 void SimRunner::journal(Json entry) {
-  if (journal_ == nullptr) return;
   entry["step"] = world_.state().step;
   entry["time"] = world_.state().time;
+  if (journal_hook_) {
+    try {
+      // The record keeps lines of at most 1023 bytes: a long schedule is summarized there.
+      Json brief = entry;
+      if (brief.contains("items") && brief.dump().size() > 1000) brief["items"] = brief["items"].size();
+      journal_hook_(world_.state().step, world_.state().time, brief.dump());
+    } catch (const std::exception& err) {
+      spdlog::error("journal hook: {}", err.what());
+    }
+  }
+  if (journal_ == nullptr) return;
   try {
     journal_->append(std::move(entry));
   } catch (const std::exception& err) {
@@ -599,7 +613,15 @@ Checkpoint SimRunner::make_checkpoint_now() {
     d.journal_entries = journal_->entries();
   }
   ckpt.extensions[kDaemonStateExtension] = d.encode();
-  if (extensions_) extensions_(ckpt.extensions);
+  if (extensions_) {
+    try {
+      extensions_(ckpt.extensions);
+    } catch (const std::exception& err) {
+      // The checkpoint is still worth writing: days of compute matter more than the record.
+      spdlog::error("checkpoint at step {}: {}; the checkpoint is written without it", ckpt.state.step,
+                    err.what());
+    }
+  }
   return ckpt;
 }
 

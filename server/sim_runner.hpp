@@ -76,8 +76,11 @@ class SimRunner final : public SimControl {
   void on_exit(std::function<void()> listener);
   // Called after every step (the HDF5 recorder's hook); an exception is logged, the run goes on.
   void after_step(std::function<void(const World&)> hook);
-  // Adds the extensions of other layers ("recorder.*") to each checkpoint.
+  // Adds the extensions of other layers ("recorder.*") to each checkpoint; called at the
+  // boundary of the checkpoint, before its copy goes to the writer (the recorder flushes here).
   void add_extensions(std::function<void(std::map<std::string, std::string>&)> provider);
+  // Called with every journal entry as it is written (the recorder's /journal).
+  void on_journal(std::function<void(std::int64_t step, double time, const std::string& line)> hook);
 
   void start();
   // Asks the thread to end as on SIGTERM (checkpoint when there is a writer); thread-safe.
@@ -143,6 +146,7 @@ class SimRunner final : public SimControl {
   std::function<void()> exit_listener_;
   std::function<void(const World&)> after_step_;
   std::function<void(std::map<std::string, std::string>&)> extensions_;
+  std::function<void(std::int64_t, double, const std::string&)> journal_hook_;
   bool after_step_failed_ = false;
 
   std::mutex queue_mutex_;
