@@ -9,6 +9,7 @@ with a note saying why, so that a reader of the study sees what is absent.
 from __future__ import annotations
 
 import os
+import textwrap
 from typing import Dict, Optional, Sequence
 
 import matplotlib
@@ -214,7 +215,8 @@ def tau_q_pdf(laminar: Sequence[LaminarResult], out_dir: str, scale_name: str) -
         pdf = log_binned_pdf(res.tau, 5)
         ok = pdf.density > 0
         ax.loglog(pdf.centres[ok], pdf.density[ok], "o", color=c,
-                  label=f"μ = {res.mu:g}: {res.tau.size} periods, Q* = {res.q_star:.3g}")
+                  label=f"μ = {res.mu:g}: {res.tau.size} periods, Q* = {res.q_star:.3g}"
+                        + ("" if res.q_star_found else " (fallback)"))
         drawn += 1
         if res.fit is not None:
             f = res.fit
@@ -229,9 +231,11 @@ def tau_q_pdf(laminar: Sequence[LaminarResult], out_dir: str, scale_name: str) -
     if drawn == 0:
         ax.set_xscale("log")
         ax.set_yscale("log")
-    if notes:
+    if notes and drawn:
         ax.text(0.02, 0.02, "\n".join(notes), transform=ax.transAxes, fontsize=7, va="bottom",
                 bbox={"fc": "lightyellow", "ec": "0.6"})
+    elif notes:
+        _note(ax, "No laminar periods to show:\n" + "\n".join(textwrap.fill(n, 70) for n in notes))
     if drawn:
         ax.legend(loc="upper right")
     ax.set_xlabel("laminar period τ_Q (Q > Q*) [time]")

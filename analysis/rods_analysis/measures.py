@@ -261,10 +261,16 @@ def laminar_results(pairs: Sequence[Tuple[RunSpec, Run]], scale: Scale) -> List[
         fit = gof = lr_exp = lr_ln = None
         note = ""
         if tau.size < max(scale.min_tail, 3):
-            note = (
-                f"{tau.size} laminar periods (Q > Q* = {q_star:.3g}, not touching the window "
-                f"ends): fewer than the {scale.min_tail} a fit needs"
-            )
+            if q_all.size and float(q_all.min()) > q_star:
+                note = (
+                    f"Q stayed above Q* = {q_star:.3g} throughout (min Q = {q_all.min():.6g}): "
+                    "no laminar period ends inside the window, nothing to fit"
+                )
+            else:
+                note = (
+                    f"{tau.size} laminar periods (Q > Q* = {q_star:.3g}, not touching the window "
+                    f"ends): fewer than the {scale.min_tail} a fit needs"
+                )
         else:
             fit = powerlaw.fit_powerlaw(tau, min_tail=scale.min_tail)
             gof = powerlaw.bootstrap_gof(tau, fit=fit, n_boot=scale.n_boot, seed=1, min_tail=scale.min_tail)

@@ -138,7 +138,7 @@ class LaminarTest(unittest.TestCase):
         self.assertEqual(res.q_star, measures.kQStarFallback)
         self.assertEqual(res.tau.size, 0)
         self.assertIsNone(res.fit)
-        self.assertIn("fewer than", res.note)
+        self.assertIn("stayed above Q*", res.note)
 
 
 class FieldTest(unittest.TestCase):
