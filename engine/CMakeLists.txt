@@ -34,3 +34,5 @@ target_compile_definitions(rods_recorder PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(rods_recorder
   PUBLIC rods::engine
   PRIVATE rods::build_flags ${HDF5_C_LIBRARIES})
+target_sources(rods-bench PRIVATE bench/recording_bench.cpp)
+target_link_libraries(rods-bench PRIVATE rods::recorder)

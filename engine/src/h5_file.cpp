@@ -247,7 +247,7 @@ Handle write_bool_dataset(hid_t loc, const std::string& name, bool value) {
 }
 
 RowDataset::RowDataset(hid_t loc, const std::string& name, hid_t type, std::vector<hsize_t> inner,
-                       bool variable_width, hsize_t chunk_rows, const void* fill)
+                       bool variable_width, hsize_t chunk_rows, const void* fill, bool compress)
     : inner_(std::move(inner)), variable_width_(variable_width), name_(name) {
   // Variable width starts at 0 columns; the chunk spans up to kChunkWidth rods of a frame.
   constexpr hsize_t kChunkWidth = 1024;
@@ -266,6 +266,10 @@ RowDataset::RowDataset(hid_t loc, const std::string& name, hid_t type, std::vect
   check_status(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()),
                "H5Pset_chunk " + name);
   if (fill != nullptr) check_status(H5Pset_fill_value(dcpl.get(), type, fill), "H5Pset_fill_value " + name);
+  if (compress && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    check_status(H5Pset_shuffle(dcpl.get()), "H5Pset_shuffle " + name);
+    check_status(H5Pset_deflate(dcpl.get(), 1), "H5Pset_deflate " + name);
+  }
   type_ = owned(H5Tcopy(type), H5Tclose, "H5Tcopy");
   dataset_ = owned(H5Dcreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(),
                               H5P_DEFAULT),

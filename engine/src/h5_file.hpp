@@ -114,12 +114,13 @@ Handle write_bool_dataset(hid_t loc, const std::string& name, bool value);
 
 // A chunked dataset of shape (rows, inner...) that grows by appending rows. With
 // `variable_width` the first inner dimension also grows (frames of varying particle number);
-// cells never written read as the fill value.
+// cells never written read as the fill value. `compress`: shuffle + deflate level 1 (the
+// padding of snapshots and ids compress well; h5py reads it without plugins).
 class RowDataset {
  public:
   RowDataset() = default;
   RowDataset(hid_t loc, const std::string& name, hid_t type, std::vector<hsize_t> inner,
-             bool variable_width, hsize_t chunk_rows, const void* fill);
+             bool variable_width, hsize_t chunk_rows, const void* fill, bool compress = false);
 
   hid_t id() const { return dataset_.get(); }
   hsize_t rows() const { return rows_; }

@@ -365,10 +365,12 @@ struct Recorder::Impl {
     return g;
   }
 
+  // Snapshots (the variable-width datasets) are compressed: they are most of the file.
   static RowDataset value_dataset(hid_t group, hid_t type, std::vector<hsize_t> inner,
                                   bool variable_width, hsize_t chunk_rows, const void* fill,
                                   const char* unit) {
-    RowDataset ds(group, "value", type, std::move(inner), variable_width, chunk_rows, fill);
+    RowDataset ds(group, "value", type, std::move(inner), variable_width, chunk_rows, fill,
+                  /*compress=*/variable_width);
     h5::set_attribute(ds.id(), "unit", std::string_view(unit));
     return ds;
   }
@@ -474,18 +476,18 @@ struct Recorder::Impl {
     h5::set_attribute(g.get(), "description", std::string_view(
         "one row per rod that left the colony, in the order they left; rods alive at the end of "
         "the record are in the last snapshot"));
-    lineage_id = RowDataset(g.get(), "id", H5T_NATIVE_INT64, {}, false, kLineageChunk, &kNoId);
-    lineage_parent = RowDataset(g.get(), "parent_id", H5T_NATIVE_INT64, {}, false, kLineageChunk, &kNoId);
-    lineage_birth = RowDataset(g.get(), "birth_time", H5T_NATIVE_DOUBLE, {}, false, kLineageChunk, &kNaN);
-    lineage_death = RowDataset(g.get(), "death_time", H5T_NATIVE_DOUBLE, {}, false, kLineageChunk, &kNaN);
-    lineage_step = RowDataset(g.get(), "death_step", H5T_NATIVE_INT64, {}, false, kLineageChunk, &kNoStep);
+    lineage_id = RowDataset(g.get(), "id", H5T_NATIVE_INT64, {}, false, kLineageChunk, &kNoId, true);
+    lineage_parent = RowDataset(g.get(), "parent_id", H5T_NATIVE_INT64, {}, false, kLineageChunk, &kNoId, true);
+    lineage_birth = RowDataset(g.get(), "birth_time", H5T_NATIVE_DOUBLE, {}, false, kLineageChunk, &kNaN, true);
+    lineage_death = RowDataset(g.get(), "death_time", H5T_NATIVE_DOUBLE, {}, false, kLineageChunk, &kNaN, true);
+    lineage_step = RowDataset(g.get(), "death_step", H5T_NATIVE_INT64, {}, false, kLineageChunk, &kNoStep, true);
     Handle fate_type(h5::check(H5Tenum_create(H5T_NATIVE_INT8), "H5Tenum_create"), H5Tclose);
     const std::array<std::pair<const char*, std::int8_t>, 4> fates = {{
         {"unknown", 0}, {"divided", RodEvent::kDivided}, {"exited_low", RodEvent::kExitedLow},
         {"exited_high", RodEvent::kExitedHigh}}};
     for (const auto& [name, v] : fates) h5::check_status(H5Tenum_insert(fate_type.get(), name, &v), "H5Tenum_insert");
     const std::int8_t unknown = 0;
-    lineage_fate = RowDataset(g.get(), "fate", fate_type.get(), {}, false, kLineageChunk, &unknown);
+    lineage_fate = RowDataset(g.get(), "fate", fate_type.get(), {}, false, kLineageChunk, &unknown, true);
     h5::set_attribute(lineage_birth.id(), "unit", std::string_view("time"));
     h5::set_attribute(lineage_death.id(), "unit", std::string_view("time"));
   }
