@@ -320,7 +320,7 @@ int cycle(Client& c, const std::string& name, double from, double to, double ste
     last_wall = now;
     const int stage = plan.stage_at(t, dt);
     const bool done = t + 0.5 * dt >= plan.end();
-    const double eta = rate > 0 ? (plan.end() - t) / rate : -1.0;
+    const double eta = done ? 0.0 : rate > 0 ? (plan.end() - t) / rate : -1.0;
     if (stage != last_stage || done || std::chrono::duration<double>(now - last_line).count() >= 5.0) {
       last_line = now;
       last_stage = stage;
@@ -336,7 +336,6 @@ int cycle(Client& c, const std::string& name, double from, double to, double ste
       } else {
         std::cout << "stage " << stage + 1 << "/" << plan.stages.size() << "  " << name << "="
                   << num(plan.stages[static_cast<std::size_t>(stage)].value, 12) << "  t=" << num(t, 10)
-                  << (p.contains("mu") ? "  (mu in force " + num(p.at("mu"), 12) + ")" : std::string())
                   << "  ETA " << duration_text(eta) << std::endl;
       }
     }

@@ -225,7 +225,7 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
     if (!aside.empty()) spdlog::warn("journal entries after the restart point moved to {}", aside);
     if (start.source.empty()) {
       journal->append({{"op", "start"}, {"step", 0}, {"time", 0.0}, {"seed", world.params().seed},
-                       {"config", dir->run_params_path()}, {"build", RODS_BUILD_ID}});
+                       {"config", fs::absolute(dir->run_params_path()).string()}, {"build", RODS_BUILD_ID}});
     } else {
       journal->append({{"op", "restart"}, {"step", world.state().step}, {"time", world.state().time},
                        {"from", start.source}, {"build", RODS_BUILD_ID}});

@@ -3,7 +3,7 @@
 set(RODS_E2E_DEFS RODD_PATH="$<TARGET_FILE:rodd>" RODCTL_PATH="$<TARGET_FILE:rodctl>"
     RODS_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/proto/golden")
 rods_add_gtest(NAME rods_daemon_e2e_tests
-  SOURCES daemon_core_test.cpp daemon_steering_test.cpp
+  SOURCES daemon_core_test.cpp daemon_steering_test.cpp daemon_robustness_test.cpp
   LABELS e2e
   LIBS nlohmann_json::nlohmann_json Threads::Threads
   TIMEOUT 240)
