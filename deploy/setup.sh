@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libboost-serialization-dev libboost-system-dev
   libspdlog-dev libfmt-dev libhdf5-dev hdf5-tools nlohmann-json3-dev libtomlplusplus-dev
   libcli11-dev librandom123-dev libxxhash-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-scipy python3-matplotlib python3-h5py
+  python3 python3-numpy python3-scipy python3-matplotlib python3-h5py python3-vtk9
   netcat-openbsd procps
   slurmctld slurmd slurm-client
 )
