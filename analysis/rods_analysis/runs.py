@@ -1,26 +1,20 @@
-"""A recorded run directory as numpy arrays: the study's adapter to the HDF5 record.
+"""A recorded run directory as the arrays the study uses.
 
-``load_run(dir)`` opens the segment files ``run-<k>.h5`` that ``rodd --data-dir dir`` writes
-(engine/rods/recorder.hpp: H5MD 1.1, one segment per start or restart) and returns a ``Run``
-with the observables of MODEL.md §8 as one series per name, the local stress grid and the
-velocity profile. This module is the only place in the study that knows the file layout; it
-uses the team's reader (``rods_analysis.reader``) when it is there and reads the files itself
-otherwise (the same rules), so the rest of the study sees the same ``Run`` either way.
-
-Segments are joined as the recorder documents: segment k holds rows with step > its
-start_step; rows of segment k with a step beyond the start step of any later segment were
-written after the checkpoint that later segment resumed from, by the process that was killed,
-and are superseded.
+``load_run(dir)`` reads the record that ``rodd --data-dir dir`` writes (engine/RECORDING.md)
+through the team's reader (``reader.open_run``: segments stitched into one run, superseded rows
+of a killed process dropped) and returns a ``Run`` holding the observables of MODEL.md §8 as one
+series per name, the local stress grid and the velocity profile, in memory, with the files
+closed. The rest of the study sees only ``Run``.
 """
 
 from __future__ import annotations
 
-import glob
-import os
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional
 
 import numpy as np
+
+from . import reader
 
 # The observables every study analysis needs; a run missing one is reported by name.
 kRequired = ("Q", "mu", "n_rods", "sigma_love_xx", "sigma_love_zz", "n_columns")
@@ -88,141 +82,8 @@ class RunError(RuntimeError):
     """A run directory that cannot be read: the message names the directory and the reason."""
 
 
-def segment_files(path: str) -> List[str]:
-    """The segment files of a run directory, in segment order."""
-    return sorted(glob.glob(os.path.join(path, "run-[0-9][0-9][0-9][0-9].h5")))
-
-
-def _open(h5py, path: str):
-    # A file still being written (a live run, or one left by a killed writer) opens only in
-    # SWMR mode; a completed one opens either way.
-    try:
-        return h5py.File(path, "r", swmr=True)
-    except OSError:
-        return h5py.File(path, "r")
-
-
-def _decode(value):
-    if isinstance(value, bytes):
-        return value.decode("utf-8", "replace")
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
-def _read_segment(h5py, path: str):
-    with _open(h5py, path) as f:
-        start_step = int(f["segment"].attrs.get("start_step", 0)) if "segment" in f else 0
-        params = {}
-        if "parameters" in f:
-            for name, ds in f["parameters"].items():
-                params[name] = _decode(ds[()])
-        obs = f["observables"]
-        steps = obs["Q/step"][:] if "Q" in obs else np.empty(0, dtype=np.int64)
-        times = obs["Q/time"][:] if "Q" in obs else np.empty(0)
-        series = {}
-        for name, group in obs.items():
-            if not hasattr(group, "keys") or "value" not in group:
-                continue
-            value = group["value"]
-            if value.ndim == 1 and value.shape[0] == steps.shape[0]:
-                series[name] = value[:]
-        fields = {}
-        for name in ("stress_grid_xx", "stress_grid_zz", "stress_grid_xz"):
-            if name in obs and obs[name]["value"].shape[0] > 0:
-                fields[name] = obs[name]["value"][:]
-        if fields:
-            fields["step"] = obs["stress_grid_xx/step"][:]
-            fields["time"] = obs["stress_grid_xx/time"][:]
-            fields["x"] = obs["stress_grid_x"][:]
-            fields["z"] = obs["stress_grid_z"][:]
-        prof = {}
-        if "velocity_profile_vz" in obs and obs["velocity_profile_vz/value"].shape[0] > 0:
-            for name in ("vz", "vx", "count"):
-                prof[name] = obs[f"velocity_profile_{name}/value"][:]
-            prof["step"] = obs["velocity_profile_vz/step"][:]
-            prof["time"] = obs["velocity_profile_vz/time"][:]
-            prof["z"] = obs["velocity_profile_z"][:]
-    return start_step, params, steps, times, series, fields, prof
-
-
-def _keep_masks(starts: List[int], steps_per_segment: List[np.ndarray]) -> List[np.ndarray]:
-    """Rows of segment k that survive: step ≤ the start step of every later segment."""
-    masks = []
-    for k, steps in enumerate(steps_per_segment):
-        later = starts[k + 1 :]
-        bound = min(later) if later else np.iinfo(np.int64).max
-        masks.append(steps <= bound)
-    return masks
-
-
 def load_run(path: str) -> Run:
-    """Read every segment of the run in ``path`` and join them into one ``Run``."""
-    try:
-        from . import reader  # the team's reader (analysis/rods_analysis/reader.py)
-    except ImportError:
-        reader = None
-    if reader is not None and hasattr(reader, "open_run"):
-        return _from_reader(reader, path)
-    return _load_h5(path)
-
-
-def _load_h5(path: str) -> Run:
-    try:
-        import h5py
-    except ImportError as err:  # pragma: no cover - Debian's python3-h5py is a dependency
-        raise RunError(
-            f"run {path}: h5py is missing; run the study with /usr/bin/python3 ({err})"
-        ) from None
-    files = segment_files(path)
-    if not files:
-        raise RunError(
-            f"run {path}: no run-<k>.h5 segment files (was rodd given --data-dir {path}, and "
-            "was it built with the recorder?)"
-        )
-    segs = []
-    for f in files:
-        try:
-            segs.append(_read_segment(h5py, f))
-        except (OSError, KeyError) as err:
-            raise RunError(f"run {path}: cannot read segment {f}: {err}") from None
-    starts = [s[0] for s in segs]
-    masks = _keep_masks(starts, [s[2] for s in segs])
-    names = set(segs[0][4])
-    for s in segs[1:]:
-        names &= set(s[4])
-    series = {
-        n: np.concatenate([s[4][n][m] for s, m in zip(segs, masks)]) for n in sorted(names)
-    }
-    t = np.concatenate([s[3][m] for s, m in zip(segs, masks)])
-    missing = [n for n in kRequired if n not in series]
-    if missing:
-        raise RunError(f"run {path}: the record lacks the observables {missing}")
-
-    grid = None
-    fields = [s[5] for s in segs]
-    if all(fields):
-        fmasks = _keep_masks(starts, [f["step"] for f in fields])
-        cat = lambda key: np.concatenate([f[key][m] for f, m in zip(fields, fmasks)])  # noqa: E731
-        grid = Grid(
-            t=cat("time"),
-            x=fields[0]["x"],
-            z=fields[0]["z"],
-            xx=cat("stress_grid_xx"),
-            zz=cat("stress_grid_zz"),
-            xz=cat("stress_grid_xz"),
-        )
-    profile = None
-    profs = [s[6] for s in segs]
-    if all(profs):
-        pmasks = _keep_masks(starts, [p["step"] for p in profs])
-        cat = lambda key: np.concatenate([p[key][m] for p, m in zip(profs, pmasks)])  # noqa: E731
-        profile = Profile(cat("time"), profs[0]["z"], cat("vz"), cat("vx"), cat("count"))
-    return Run(path, segs[0][1], t, series, grid, profile, files)
-
-
-def _from_reader(reader, path: str) -> Run:
-    """The same ``Run`` through the team's reader (``reader.open_run``)."""
+    """Read every segment of the run in ``path`` into one ``Run``; RunError if it cannot."""
     try:
         with reader.open_run(path) as r:
             params = r.parameters(0)

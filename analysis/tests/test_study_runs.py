@@ -1,5 +1,6 @@
-"""Reading a run directory (runs.load_run) on synthetic segment files in the recorder's layout
-(engine/rods/recorder.hpp): a restarted run must read as one run, superseded rows dropped."""
+"""Reading a run directory (runs.load_run, through the team's reader) on synthetic segment files
+in the recorder's layout (engine/RECORDING.md): a restarted run must read as one run with the
+superseded rows dropped, and the study's Run must carry every array it uses."""
 
 import os
 import tempfile
@@ -99,13 +100,9 @@ class LoadRunTest(unittest.TestCase):
     def test_segments_join_without_superseded_rows(self):
         with tempfile.TemporaryDirectory() as d:
             self.make_restarted_run(d)
-            self.check(runs._load_h5(d))
-
-    def test_load_run_agrees_with_the_files(self):
-        # Through the team's reader when it is there, else the adapter's own code.
-        with tempfile.TemporaryDirectory() as d:
-            self.make_restarted_run(d)
-            self.check(runs.load_run(d))
+            run = runs.load_run(d)
+            self.check(run)
+            self.assertEqual(len(run.segments), 2)
 
     def test_missing_observable_is_named(self):
         with tempfile.TemporaryDirectory() as d:
@@ -113,15 +110,12 @@ class LoadRunTest(unittest.TestCase):
             write_segment(path, 0, 0, range(500, 2001, 500))
             with h5py.File(path, "a") as f:
                 del f["observables/n_columns"]
-            for load in (runs._load_h5, runs.load_run):
-                with self.assertRaisesRegex(runs.RunError, "n_columns"):
-                    load(d)
+            with self.assertRaisesRegex(runs.RunError, "n_columns"):
+                runs.load_run(d)
 
     def test_empty_directory_says_what_is_missing(self):
         with tempfile.TemporaryDirectory() as d:
-            with self.assertRaisesRegex(runs.RunError, "run-<k>.h5"):
-                runs._load_h5(d)
-            with self.assertRaises(runs.RunError):
+            with self.assertRaisesRegex(runs.RunError, "run-0000.h5"):
                 runs.load_run(d)
 
 
