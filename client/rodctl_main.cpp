@@ -183,8 +183,8 @@ std::string pending_text(const Json& pending) {
   std::string out;
   for (const Json& p : pending) {
     out += (out.empty() ? "" : "\n") + std::string("#") + num(p.at("id")) + "  " + p.at("name").get<std::string>() +
-           " = " + num(p.at("value"), 12) + "  at step " + num(p.at("at_step"), 12);
-    if (p.contains("at_time")) out += " (t=" + num(p.at("at_time"), 12) + ")";
+           " = " + num(p.at("value"), 12) +
+           (p.contains("at_step") ? "  at step " + num(p.at("at_step"), 12) : "  at t=" + num(p.at("at_time"), 12));
   }
   return out;
 }

@@ -41,8 +41,9 @@ std::string write_endpoint_files(const std::string& data_dir, const Endpoint& e)
                          {"auth", e.auth}};
   const std::string text = j.dump() + "\n";
   const std::string path = data_dir + "/rodd.endpoint";
-  write_atomically(path, text);
+  // endpoint.json first: whoever waits for rodd.endpoint then finds both.
   write_atomically(data_dir + "/endpoint.json", text);
+  write_atomically(path, text);
   return path;
 }
 

@@ -61,9 +61,10 @@ void PendingChanges::sort() {
 }
 
 Json PendingChanges::item_json(const PendingChange& c) {
-  // at_step is always the exact boundary; at_time is there when the change was given by time.
-  Json j = {{"id", c.id}, {"name", c.name}, {"value", param_value_json(c.value)}, {"at_step", c.at_step}};
+  // As the change was given: by step or by time (the protocol's `pending[]` has exactly one).
+  Json j = {{"id", c.id}, {"name", c.name}, {"value", param_value_json(c.value)}};
   if (c.at_time) j["at_time"] = *c.at_time;
+  else j["at_step"] = c.at_step;
   return j;
 }
 
@@ -77,6 +78,7 @@ Json PendingChanges::save() const {
   Json items = Json::array();
   for (const PendingChange& c : items_) {
     Json j = item_json(c);
+    j["at_step"] = c.at_step;  // the resolved boundary, also for a change given by time
     j["source"] = c.source;
     items.push_back(std::move(j));
   }

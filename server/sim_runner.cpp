@@ -364,8 +364,8 @@ void SimRunner::execute(Command& c, Completion& done) {
     case K::kSet: cmd_set(c, done); return;
     case K::kPause: {
       const char* previous = state_name();
-      supersede_target();
       mode_ = Mode::kPaused;
+      supersede_target();
       journal({{"op", "pause"}});
       reply(done, stamp({{"state", "paused"}, {"previous_state", previous}}));
       return;
@@ -483,7 +483,9 @@ void SimRunner::cmd_set(Command& c, Completion& done) {
   PendingChange change{0, item.name, item.value, at, item.at_time, "set"};
   const std::int64_t id = pending_.add(change);
   change.id = id;
-  journal({{"op", "schedule_add"}, {"source", "set"}, {"items", {PendingChanges::item_json(change)}}});
+  Json queued = PendingChanges::item_json(change);
+  queued["step"] = at;  // the exact boundary it will apply at
+  journal({{"op", "schedule_add"}, {"source", "set"}, {"items", Json::array({queued})}});
   reply(done, stamp({{"name", item.name}, {"previous", param_value_json(get_param(world_.params(), item.name))},
               {"value", param_value_json(item.value)}, {"pending", true},
               {"applied_at_step", at}, {"applied_at_time", time_of_boundary(at)}}));
@@ -563,7 +565,9 @@ void SimRunner::cmd_schedule_add(Command& c, Completion& done) {
   Json items = Json::array();
   for (PendingChange& a : accepted) {
     a.id = pending_.add(a);
-    items.push_back(PendingChanges::item_json(a));
+    Json item = PendingChanges::item_json(a);
+    item["step"] = a.at_step;  // the exact boundary it will apply at
+    items.push_back(std::move(item));
   }
   journal({{"op", "schedule_add"}, {"source", "schedule"}, {"items", items}});
   reply(done, stamp({{"action", "add"}, {"added", accepted.size()}, {"removed", 0}, {"pending", pending_.to_json()}}));

@@ -56,10 +56,16 @@ TEST(DaemonSteering, CycleAppliesAtExactSteps) {
   for (std::size_t k = 0; k < 5; ++k) {
     const double t = 1.0 + 0.5 * static_cast<double>(k);
     EXPECT_DOUBLE_EQ(pending[k].at("at_time").get<double>(), t);
-    EXPECT_EQ(pending[k].at("at_step").get<std::int64_t>(), std::llround(t / kDt)) << "stage " << k;
     EXPECT_DOUBLE_EQ(pending[k].at("value").get<double>(), values[k]);
-    plan.emplace_back(pending[k].at("at_step").get<std::int64_t>(), values[k]);
+    plan.emplace_back(std::llround(t / kDt), values[k]);
   }
+  // The journal names the exact boundary each change was resolved to when it was accepted.
+  Json add;
+  for (const Json& e : journal_entries(dir / "run")) {
+    if (e.at("op") == "schedule_add") add = e;
+  }
+  ASSERT_FALSE(add.is_null());
+  for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(add.at("items")[k].at("step"), plan[k].first);
 
   // Follow every sample while the run crosses the whole cycle.
   LineClient watcher(rodd.port());
@@ -121,7 +127,9 @@ TEST(DaemonSteering, ThirtyTwoClientsWhileTheRunAdvances) {
   const Json added = json_out(rodctl({"--endpoint-file", ep, "--json", "cycle", "--from", "0.1", "--to", "0.5",
                                       "--step", "0.05", "--hold", "0.2", "--start", "0.2"}, dir / "cycle"));
   std::vector<std::pair<std::int64_t, double>> plan;
-  for (const Json& p : added.at("pending")) plan.emplace_back(p.at("at_step").get<std::int64_t>(), p.at("value").get<double>());
+  for (const Json& p : added.at("pending")) {
+    plan.emplace_back(std::llround(p.at("at_time").get<double>() / kDt), p.at("value").get<double>());
+  }
   ASSERT_EQ(plan.size(), 17u);
   const double end_time = 0.2 + 17 * 0.2;
 
@@ -238,7 +246,7 @@ TEST(DaemonSteering, SigtermRestartContinue) {
   EXPECT_EQ(st.at("state"), "running");
   const Json list = result_of(probe.call("schedule", {{"action", "list"}}));
   ASSERT_EQ(list.at("pending").size(), 1u);
-  EXPECT_EQ(list.at("pending")[0].at("at_step").get<std::int64_t>(), std::llround(1000 / kDt));
+  EXPECT_EQ(list.at("pending")[0].at("at_time"), 1000.0);
   const Json adv = json_out(rodctl({"--endpoint-file", rodd.endpoint_file(), "--json", "advance", "0.2"}, dir / "adv"));
   EXPECT_GT(adv.at("step").get<std::int64_t>(), stopped_at);
   const std::vector<Json> journal = journal_entries(dir / "run");
