@@ -59,6 +59,8 @@ _shared = {}
 
 def setUpModule():
     if not os.access(RODD, os.X_OK):
+        if "RODD" in os.environ:  # ctest names the binary: its absence is a failure
+            raise RuntimeError(f"RODD={RODD} is not an executable")
         raise unittest.SkipTest(f"rodd not built at {RODD} (set RODD)")
     tmp = tempfile.mkdtemp(prefix="rods-rec-e2e-")
     config = os.path.join(tmp, "run.toml")
