@@ -388,7 +388,15 @@ TEST(Recorder, ASegmentKilledMidWriteOpensAndIsConsistent) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     ASSERT_TRUE(fs::exists(path));
-    std::this_thread::sleep_for(std::chrono::milliseconds(120 + 61 * k));
+    // Let the child write a few blocks first, however loaded the machine is (a fixed sleep
+    // was too short under load): poll the samples through a SWMR reader, then kill after a
+    // kill-dependent extra delay so the kill lands at different phases of a write.
+    while (std::chrono::steady_clock::now() < deadline) {
+      H5Reader probe(path);
+      if (probe.ok() && probe.ints("observables/n_rods/step").size() >= 4) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(7 * k));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
