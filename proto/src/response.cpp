@@ -14,7 +14,8 @@ MalformedResponse malformed(std::string reason) {
 
 bool only_members(const Json& object, std::initializer_list<const char*> allowed,
                   std::string* unknown) {
-  for (const auto& [key, unused] : object.items()) {
+  for (auto it = object.begin(); it != object.end(); ++it) {
+    const std::string& key = it.key();  // not a structured binding: clang 14 cannot capture one
     if (std::none_of(allowed.begin(), allowed.end(),
                      [&](const char* name) { return key == name; })) {
       *unknown = key;
