@@ -14,6 +14,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "cycle.hpp"
 #include "rods/proto/error.hpp"
@@ -270,28 +271,55 @@ int watch(Client& c, double interval, const std::vector<std::string>& observable
 
 int cycle(Client& c, const std::string& name, double from, double to, double step, double hold,
           std::optional<double> start, bool wait) {
-  const Json status = c.call("status");
+  Json status = c.call("status");
   const Json params = c.call("get", {{"name", "dt"}}).at("parameters").at("dt");
   const double dt = params.at("value").get<double>();
-  double t0 = 0.0;
-  if (start) {
-    t0 = *start;
-  } else if (status.at("state") != "running") {
-    t0 = status.at("time").get<double>();  // a paused run: exactly now
-  } else {
-    // A running run moves on while the request travels: start a couple of wall seconds ahead.
-    const double n = std::max<double>(1.0, status.at("n_rods").get<double>());
-    const double rate = status.at("rod_steps_per_s").get<double>() / n * dt;  // time units per s
-    const double lead = std::max(2.0 * rate, 100.0 * dt);
-    t0 = std::ceil((status.at("time").get<double>() + lead) / (1000.0 * dt)) * (1000.0 * dt);
+  const bool running = status.at("state") == "running";
+  // A running run moves on while the request travels: start a few wall seconds ahead, at the
+  // rate measured now; should that still be too close, try again further ahead.
+  double rate = 0.0;  // simulated time per wall second
+  if (!start && running) {
+    const auto w0 = std::chrono::steady_clock::now();
+    const double t0 = status.at("time").get<double>();
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    status = c.call("status");
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    rate = std::max(0.0, (status.at("time").get<double>() - t0) / wall);
   }
   CyclePlan plan;
-  try {
-    plan = make_cycle(name, from, to, step, hold, t0);
-  } catch (const std::invalid_argument& err) {
-    throw ClientError(kExitUsage, err.what());
+  Json added;
+  for (int attempt = 0;; ++attempt) {
+    double t0 = 0.0;
+    if (start) {
+      t0 = *start;
+    } else if (!running) {
+      t0 = status.at("time").get<double>();  // a paused run: exactly now
+    } else {
+      const double lead = std::max(2.0 * rate, 1000.0 * dt) * std::pow(4.0, attempt);
+      const double grid = 1000.0 * dt;  // a round start time
+      t0 = std::ceil((status.at("time").get<double>() + lead) / grid) * grid;
+    }
+    try {
+      plan = make_cycle(name, from, to, step, hold, t0);
+    } catch (const std::invalid_argument& err) {
+      throw ClientError(kExitUsage, err.what());
+    }
+    if (start || !running || attempt >= 4) {
+      added = c.call("schedule", plan.schedule_params());
+      break;
+    }
+    rods::proto::Response r = c.connection().call("schedule", plan.schedule_params(), c.options().timeout_s);
+    if (r.result) {
+      added = *r.result;
+      break;
+    }
+    if (r.error->code != rods::proto::to_int(rods::proto::ErrorCode::kScheduleConflict)) {
+      added = c.call("schedule", plan.schedule_params());  // reports the error as usual
+      break;
+    }
+    status = c.call("status");  // the run overtook the start: again, further ahead
   }
-  const Json added = c.call("schedule", plan.schedule_params());
+  const double t0 = plan.start;
   if (c.options().json) {
     std::cout << added.dump() << std::endl;
   } else {
@@ -307,7 +335,6 @@ int cycle(Client& c, const std::string& name, double from, double to, double ste
   double last_time = status.at("time").get<double>();
   auto last_wall = std::chrono::steady_clock::now();
   auto last_line = last_wall;
-  double rate = 0.0;  // simulated time per wall second
   while (!g_interrupted) {
     auto note = c.connection().next_notification(1.0);
     if (!note) continue;

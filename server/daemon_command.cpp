@@ -74,6 +74,7 @@ struct Start {
   bool has_daemon_state = false;
   std::string source;       // checkpoint path; "" for a fresh run
   std::string recorder_cursor;  // the HDF5 record's cursor stored in the checkpoint
+  std::optional<std::string> journal;  // the journal up to the checkpoint, as it carried it
 };
 
 Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
@@ -150,6 +151,9 @@ Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
   if (auto it = ckpt->extensions.find(kRecorderExtension); it != ckpt->extensions.end()) {
     start.recorder_cursor = it->second;
   }
+  if (auto it = ckpt->extensions.find(kDaemonJournalExtension); it != ckpt->extensions.end()) {
+    start.journal = it->second;
+  }
   if (auto it = ckpt->extensions.find(kDaemonStateExtension); it != ckpt->extensions.end()) {
     try {
       start.daemon = DaemonState::decode(it->second);
@@ -220,6 +224,7 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
     const std::string suffix = std::to_string(world.state().step) + "-" + std::to_string(::getpid());
     std::string aside;
     if (start.source.empty()) aside = journal->truncate_to(0, 0, suffix);
+    else if (start.journal) aside = journal->continue_from(*start.journal, suffix);
     else if (start.has_daemon_state)
       aside = journal->truncate_to(start.daemon.journal_bytes, start.daemon.journal_entries, suffix);
     if (!aside.empty()) spdlog::warn("journal entries after the restart point moved to {}", aside);

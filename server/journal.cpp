@@ -13,13 +13,30 @@ namespace rods::server {
 namespace fs = std::filesystem;
 using proto::Json;
 
+namespace {
+
+std::int64_t count_entries(const std::string& text) {
+  std::int64_t n = 0;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t nl = text.find('\n', at);
+    if (nl == std::string::npos) nl = text.size();
+    if (nl > at) ++n;
+    at = nl + 1;
+  }
+  return n;
+}
+
+}  // namespace
+
 Journal::Journal(std::string path) : path_(std::move(path)) {
+  {
+    std::ifstream in(path_, std::ios::binary);
+    text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   open_append();
-  std::error_code ec;
-  bytes_ = fs::exists(path_, ec) ? static_cast<std::uint64_t>(fs::file_size(path_, ec)) : 0;
-  std::ifstream in(path_);
-  std::string line;
-  while (std::getline(in, line)) entries_ += line.empty() ? 0 : 1;
+  bytes_ = text_.size();
+  entries_ = count_entries(text_);
 }
 
 Journal::~Journal() {
@@ -33,16 +50,34 @@ void Journal::open_append() {
   }
 }
 
+std::string Journal::continue_from(const std::string& prefix, const std::string& suffix) {
+  if (text_.starts_with(prefix)) return truncate_to(prefix.size(), count_entries(prefix), suffix);
+  std::fclose(file_);
+  file_ = nullptr;
+  const std::string aside = path_ + ".discarded-" + suffix;
+  const bool had_text = !text_.empty();
+  if (had_text) {
+    std::ofstream out(aside, std::ios::binary | std::ios::app);
+    out << text_;
+    if (!out) throw std::runtime_error("cannot write '" + aside + "'");
+  }
+  {
+    std::ofstream out(path_, std::ios::binary | std::ios::trunc);
+    out << prefix;
+    if (!out) throw std::runtime_error("cannot restore the journal '" + path_ + "'");
+  }
+  text_ = prefix;
+  bytes_ = prefix.size();
+  entries_ = count_entries(prefix);
+  open_append();
+  return had_text ? aside : "";
+}
+
 std::string Journal::truncate_to(std::uint64_t bytes, std::int64_t entries, const std::string& suffix) {
   if (bytes >= bytes_) return "";
   std::fclose(file_);
   file_ = nullptr;
-  std::string tail;
-  {
-    std::ifstream in(path_, std::ios::binary);
-    in.seekg(static_cast<std::streamoff>(bytes));
-    tail.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  const std::string tail = text_.substr(static_cast<std::size_t>(bytes));
   const std::string aside = path_ + ".discarded-" + suffix;
   {
     std::ofstream out(aside, std::ios::binary | std::ios::app);
@@ -54,6 +89,7 @@ std::string Journal::truncate_to(std::uint64_t bytes, std::int64_t entries, cons
   if (ec) throw std::runtime_error("cannot truncate the journal '" + path_ + "': " + ec.message());
   bytes_ = bytes;
   entries_ = entries;
+  text_.resize(static_cast<std::size_t>(bytes));
   open_append();
   return aside;
 }
@@ -75,6 +111,7 @@ void Journal::append(Json entry) {
                              std::strerror(errno));
   }
   bytes_ += text.size();
+  text_ += text;
 }
 
 void Journal::sync() {

@@ -8,7 +8,9 @@
 //
 // ops: start, restart, set (a change that took effect: the only op replay applies), schedule_add,
 // schedule_clear, rejected (a queued change refused when it came due), pause, resume, advance,
-// run_until, shutdown. Seed + config (run.toml) + the `set` entries replay the run exactly:
+// run_until, shutdown. Checkpoints carry the journal up to their step (extension
+// "daemon.journal"), so a restart restores it even when the file was lost.
+// Seed + config (run.toml) + the `set` entries replay the run exactly:
 // `rodd --batch --replay DIR/journal.jsonl --config DIR/run.toml`.
 #pragma once
 
@@ -34,6 +36,11 @@ class Journal {
   // Returns the path the tail went to, or "" when there was none.
   std::string truncate_to(std::uint64_t bytes, std::int64_t entries, const std::string& suffix);
 
+  // Continues the journal of a checkpoint whose journal (up to its position) was `prefix`: the
+  // file keeps `prefix` and anything after it is set aside as above; a file that does not begin
+  // with `prefix` (lost, replaced, from another run) is set aside whole and `prefix` restored.
+  std::string continue_from(const std::string& prefix, const std::string& suffix);
+
   // Appends one entry (`seq` is added) and flushes it to the kernel.
   void append(proto::Json entry);
   // fdatasync: called before a checkpoint records the journal's position.
@@ -41,12 +48,15 @@ class Journal {
 
   const std::string& path() const { return path_; }
   std::uint64_t bytes() const { return bytes_; }
+  // Everything written so far (checkpoints carry it: extension "daemon.journal").
+  const std::string& text() const { return text_; }
   std::int64_t entries() const { return entries_; }
 
  private:
   void open_append();
   std::string path_;
   std::FILE* file_ = nullptr;
+  std::string text_;
   std::uint64_t bytes_ = 0;
   std::int64_t entries_ = 0;
 };

@@ -617,6 +617,7 @@ Checkpoint SimRunner::make_checkpoint_now() {
     d.journal_entries = journal_->entries();
   }
   ckpt.extensions[kDaemonStateExtension] = d.encode();
+  if (journal_ != nullptr) ckpt.extensions[kDaemonJournalExtension] = journal_->text();
   if (extensions_) {
     try {
       extensions_(ckpt.extensions);

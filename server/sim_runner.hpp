@@ -39,6 +39,7 @@
 namespace rods::server {
 
 inline constexpr const char* kDaemonStateExtension = "daemon.state";
+inline constexpr const char* kDaemonJournalExtension = "daemon.journal";  // the journal up to here
 
 // What the daemon keeps in a checkpoint beside the engine state.
 struct DaemonState {

@@ -3,6 +3,8 @@
 // that continues exactly where shutdown left off; rodctl's exit codes.
 #include <gtest/gtest.h>
 
+#include <sys/un.h>
+
 #include "e2e_support.hpp"
 
 namespace rods::e2e {
@@ -158,6 +160,69 @@ TEST(DaemonCore, RodctlExitCodes) {
   fake.join();
   ::close(listener);
   EXPECT_EQ(r.code, 76) << r.err;
+}
+
+// Type=notify: READY=1 once listening (the endpoint file exists), STOPPING=1 at shutdown.
+TEST(DaemonCore, NotifiesSystemd) {
+  TempDir dir;
+  const std::string socket_path = dir / "notify.sock";
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", socket_path.c_str());
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  auto next_message = [fd]() -> std::string {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 20000) <= 0) return "";
+    char buffer[512];
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    return n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : "";
+  };
+  ::setenv("NOTIFY_SOCKET", socket_path.c_str(), 1);
+  Rodd rodd(dir, dir / "run", {"--config", small_config(dir), "--paused"});
+  ::unsetenv("NOTIFY_SOCKET");
+  ASSERT_TRUE(rodd.started()) << rodd.log();
+  const std::string ready = next_message();
+  EXPECT_EQ(ready.rfind("READY=1", 0), 0u) << ready;
+  EXPECT_NE(ready.find("STATUS=listening on 127.0.0.1:" + std::to_string(rodd.port())), std::string::npos) << ready;
+  EXPECT_EQ(rodctl({"--endpoint-file", rodd.endpoint_file(), "shutdown"}, dir / "down").code, 0);
+  EXPECT_EQ(next_message(), "STOPPING=1");
+  EXPECT_EQ(rodd.wait(20000ms).value_or(-1), 0);
+  ::close(fd);
+}
+
+// Start-up failures end with the sysexits code a job script can act on.
+TEST(DaemonCore, StartupErrorsExitWithSysexitsCodes) {
+  TempDir dir;
+  const std::string config = small_config(dir);
+  auto start = [&](std::vector<std::string> args, const std::string& name) {
+    std::vector<std::string> argv{RODD_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Process p = spawn(argv, dir / name);
+    const auto code = p.wait(20000ms);
+    if (!code) p.kill_and_reap();
+    return code.value_or(-1);
+  };
+  EXPECT_EQ(start({"--port", "0"}, "no-dir"), 64);                                   // no --data-dir
+  EXPECT_EQ(start({"--data-dir", dir / "a", "--config", dir / "none.toml"}, "no-config"), 66);
+  write_text(dir / "bad.toml", "mu = -1\n");
+  EXPECT_EQ(start({"--data-dir", dir / "b", "--config", dir / "bad.toml"}, "bad-config"), 78);
+  EXPECT_EQ(start({"--data-dir", dir / "c", "--bind", "not-an-address"}, "bad-bind"), 69);
+  {
+    Rodd first(dir, dir / "d", {"--config", config, "--paused"});
+    ASSERT_TRUE(first.started());
+    // The same directory is locked by the running rodd; another port is taken.
+    EXPECT_EQ(start({"--data-dir", dir / "d", "--restart", "auto"}, "locked"), 75);
+    EXPECT_EQ(start({"--data-dir", dir / "e", "--config", config, "--port", std::to_string(first.port())}, "busy"), 69);
+    EXPECT_EQ(rodctl({"--endpoint-file", first.endpoint_file(), "shutdown"}, dir / "down").code, 0);
+    EXPECT_EQ(first.wait(20000ms).value_or(-1), 0);
+  }
+  // A directory that holds a run is not started over by mistake.
+  EXPECT_EQ(start({"--data-dir", dir / "d", "--config", config}, "again"), 73);
+  write_text(dir / "d/checkpoints/ckpt-000099999999.rods", "garbage");
+  write_text(dir / "d/checkpoints/LATEST", "ckpt-000099999999.rods\n");
+  Rodd resumed(dir, dir / "d", {"--config", config, "--restart", "auto"}, "fallback");
+  EXPECT_TRUE(resumed.started()) << "a damaged newest checkpoint must fall back to the older one: " << resumed.log();
 }
 
 }  // namespace

@@ -286,6 +286,8 @@ TEST(DaemonSteering, JournalReplayReachesTheSteeredState) {
           "a");
     ASSERT_EQ(rodd.wait(30000ms).value_or(-1), 0) << rodd.log();
   }
+  // The checkpoint carries the journal: even a lost journal file comes back on restart.
+  std::filesystem::remove(data + "/journal.jsonl");
   std::string hash;
   std::int64_t step = 0;
   {

@@ -16,3 +16,9 @@ target_link_libraries(rods_request_fuzz_replay PRIVATE rods::daemon rods::build_
 add_test(NAME request_fuzz_replay
   COMMAND rods_request_fuzz_replay ${CMAKE_SOURCE_DIR}/proto/golden ${CMAKE_SOURCE_DIR}/server/fuzz/corpus)
 set_tests_properties(request_fuzz_replay PROPERTIES LABELS "unit;server" TIMEOUT 120)
+
+# deploy/rodd.service through systemd-analyze verify (skipped, with the reason, without systemd).
+add_test(NAME deploy_systemd_unit
+  COMMAND sh ${CMAKE_SOURCE_DIR}/deploy/check-systemd-unit.sh $<TARGET_FILE:rodd>)
+set_tests_properties(deploy_systemd_unit PROPERTIES LABELS "unit;server" TIMEOUT 60
+  SKIP_REGULAR_EXPRESSION "^SKIP:")

@@ -98,12 +98,35 @@ TEST(Journal, AppendReopenAndSetAside) {
   std::getline(in, first);
   EXPECT_EQ(first.rfind("{\"seq\":1,\"step\":0,\"time\":0.0,\"op\":\"start\"", 0), 0u) << first;
 
+  {
+    // A checkpoint's copy of the journal wins over a file that lost it or went elsewhere.
+    Journal j(path);
+    const std::string prefix = j.text().substr(0, static_cast<std::size_t>(bytes_after_two));
+    EXPECT_FALSE(j.continue_from(prefix, "x").empty());  // the restart entry went aside
+    EXPECT_EQ(j.entries(), 2);
+    std::filesystem::remove(path);
+  }
+  {
+    Journal lost(path);
+    EXPECT_EQ(lost.entries(), 0);
+    const std::string restored = "{\"seq\":1,\"step\":0,\"time\":0.0,\"op\":\"start\"}\n";
+    EXPECT_TRUE(lost.continue_from(restored, "y").empty());
+    EXPECT_EQ(lost.entries(), 1);
+    lost.append({{"op", "restart"}, {"step", 5}, {"time", 0.001}});
+    EXPECT_EQ(read_journal(path).size(), 2u);
+    EXPECT_EQ(read_journal(path)[1].at("seq"), 2);
+  }
+  {
+    Journal other(path);
+    EXPECT_FALSE(other.continue_from("{\"seq\":1,\"step\":0,\"op\":\"start\",\"x\":1}\n", "z").empty());
+    EXPECT_EQ(other.entries(), 1);
+  }
   std::ofstream(path, std::ios::app) << "not json\n";
   try {
     read_journal(path);
     ADD_FAILURE() << "a damaged journal was read";
   } catch (const std::runtime_error& err) {
-    EXPECT_NE(std::string(err.what()).find(":4:"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find(":2:"), std::string::npos) << err.what();
   }
   std::filesystem::remove_all(dir);
 }
