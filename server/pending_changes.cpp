@@ -20,15 +20,22 @@ std::int64_t PendingChanges::next_step() const {
 }
 
 bool PendingChanges::has(const std::string& name, std::int64_t step) const {
-  return std::any_of(items_.begin(), items_.end(),
-                     [&](const PendingChange& c) { return c.name == name && c.at_step == step; });
+  return index_.contains({step, name});
+}
+
+void PendingChanges::reindex() {
+  index_.clear();
+  for (const PendingChange& c : items_) index_.insert({c.at_step, c.name});
 }
 
 std::int64_t PendingChanges::add(PendingChange change) {
   change.id = next_id_++;
   const std::int64_t id = change.id;
+  index_.insert({change.at_step, change.name});
+  // Almost always appended in order (a schedule's items come by time): no full sort then.
+  const bool in_order = items_.empty() || items_.back().at_step <= change.at_step;
   items_.push_back(std::move(change));
-  sort();
+  if (!in_order) sort();
   return id;
 }
 
@@ -38,12 +45,14 @@ std::vector<PendingChange> PendingChanges::take_due(std::int64_t step) {
                             [&](const PendingChange& c) { return c.at_step > step; });
   due.assign(std::make_move_iterator(items_.begin()), std::make_move_iterator(split));
   items_.erase(items_.begin(), split);
+  for (const PendingChange& c : due) index_.erase({c.at_step, c.name});
   return due;
 }
 
 std::size_t PendingChanges::clear() {
   const std::size_t n = items_.size();
   items_.clear();
+  index_.clear();
   return n;
 }
 
@@ -52,6 +61,7 @@ void PendingChanges::resolve_times_again(std::int64_t step, double now, double d
     if (c.at_time) c.at_step = std::max(step, boundary_for_time(step, now, dt, *c.at_time));
   }
   sort();
+  reindex();
 }
 
 void PendingChanges::sort() {
@@ -105,6 +115,7 @@ PendingChanges PendingChanges::load(const Json& saved) {
     throw std::invalid_argument(std::string("pending changes: ") + err.what());
   }
   out.sort();
+  out.reindex();
   return out;
 }
 

@@ -16,7 +16,9 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rods/params.hpp"
@@ -35,6 +37,10 @@ struct PendingChange {
 
 class PendingChanges {
  public:
+  // Most changes queued at once; a schedule add beyond it is refused (a bound on memory and on
+  // the work of one add at a step boundary).
+  static constexpr std::size_t kMaxPending = 100000;
+
   // The boundary nearest `t`, seen from boundary `step` at time `now` with time step `dt`.
   static std::int64_t boundary_for_time(std::int64_t step, double now, double dt, double t);
 
@@ -65,7 +71,9 @@ class PendingChanges {
 
  private:
   void sort();
+  void reindex();
   std::vector<PendingChange> items_;
+  std::set<std::pair<std::int64_t, std::string>> index_;  // (step, name) of every item
   std::int64_t next_id_ = 1;
 };
 

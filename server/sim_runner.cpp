@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 #include "exit_codes.hpp"
@@ -480,6 +481,11 @@ void SimRunner::cmd_set(Command& c, Completion& done) {
     reply(done, std::move(*err));
     return;
   }
+  if (pending_.size() >= PendingChanges::kMaxPending) {
+    reply(done, make_error(ErrorCode::kOutOfRange, "too many pending changes; clear some (schedule clear)",
+                           {{"field", "at_step"}}));
+    return;
+  }
   PendingChange change{0, item.name, item.value, at, item.at_time, "set"};
   const std::int64_t id = pending_.add(change);
   change.id = id;
@@ -533,7 +539,16 @@ void SimRunner::cmd_checkpoint(Completion& done) {
 }
 
 void SimRunner::cmd_schedule_add(Command& c, Completion& done) {
+  if (pending_.size() + c.items.size() > PendingChanges::kMaxPending) {
+    reply(done, make_error(ErrorCode::kOutOfRange,
+                           std::to_string(pending_.size()) + " changes are pending; at most " +
+                               std::to_string(PendingChanges::kMaxPending) +
+                               " may be; clear some (schedule clear) or add fewer",
+                           {{"field", "items"}}));
+    return;
+  }
   std::vector<PendingChange> accepted;
+  std::set<std::pair<std::int64_t, std::string>> batch;  // (step, name) of the accepted items
   for (std::size_t k = 0; k < c.items.size(); ++k) {
     const TimedSet& item = c.items[k];
     const std::string prefix = "items[" + std::to_string(k) + "].";
@@ -551,14 +566,12 @@ void SimRunner::cmd_schedule_add(Command& c, Completion& done) {
       refuse(std::move(*err));
       return;
     }
-    for (const PendingChange& a : accepted) {
-      if (a.name == item.name && a.at_step == at) {
-        refuse(make_error(ErrorCode::kScheduleConflict,
-                          "two changes of \"" + item.name + "\" fall on step " + std::to_string(at) +
-                              " (items[" + std::to_string(&a - accepted.data()) + "] and this one)",
-                          {{"field", prefix + (item.at_step ? "at_step" : "at_time")}}));
-        return;
-      }
+    if (!batch.insert({at, item.name}).second) {
+      refuse(make_error(ErrorCode::kScheduleConflict,
+                        "two changes of \"" + item.name + "\" fall on step " + std::to_string(at) +
+                            " (an earlier item and this one)",
+                        {{"field", prefix + (item.at_step ? "at_step" : "at_time")}}));
+      return;
     }
     accepted.push_back({0, item.name, item.value, at, item.at_time, "schedule"});
   }
