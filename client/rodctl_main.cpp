@@ -259,7 +259,13 @@ int watch(Client& c, double interval, const std::vector<std::string>& observable
   }
   long seen = 0;
   while (!g_interrupted && (count <= 0 || seen < count)) {
-    auto note = c.connection().next_notification(0.25);
+    std::optional<rods::proto::Notification> note;
+    try {
+      note = c.connection().next_notification(0.25);
+    } catch (const ClientError& err) {
+      if (g_interrupted) break;  // Ctrl-C ends watching normally
+      throw;
+    }
     if (!note) continue;
     if (note->method != "observables") continue;
     ++seen;
@@ -336,7 +342,13 @@ int cycle(Client& c, const std::string& name, double from, double to, double ste
   auto last_wall = std::chrono::steady_clock::now();
   auto last_line = last_wall;
   while (!g_interrupted) {
-    auto note = c.connection().next_notification(1.0);
+    std::optional<rods::proto::Notification> note;
+    try {
+      note = c.connection().next_notification(1.0);
+    } catch (const ClientError& err) {
+      if (g_interrupted) break;  // Ctrl-C stops following; the schedule stays queued
+      throw;
+    }
     if (!note) continue;
     const Json& p = note->params;
     const double t = p.at("time").get<double>();

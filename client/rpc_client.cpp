@@ -133,7 +133,7 @@ std::optional<std::string> RpcConnection::read_line(double timeout_s) {
     const int r = ::poll(&p, 1, poll_ms(deadline));
     if (r == 0) return std::nullopt;
     if (r < 0) {
-      if (errno == EINTR) throw ClientError(kExitTimeout, "interrupted");
+      if (errno == EINTR) throw ClientError(kExitInterrupted, "interrupted");
       throw ClientError(kExitMalformed, std::string("poll failed: ") + std::strerror(errno));
     }
     char chunk[65536];

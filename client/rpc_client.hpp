@@ -22,6 +22,7 @@ inline constexpr int kExitUsage = 64;         // EX_USAGE
 inline constexpr int kExitNoConnection = 69;  // EX_UNAVAILABLE: cannot connect
 inline constexpr int kExitTimeout = 75;       // EX_TEMPFAIL: no reply in time
 inline constexpr int kExitMalformed = 76;     // EX_PROTOCOL: not a protocol message
+inline constexpr int kExitInterrupted = 130;  // Ctrl-C while waiting (128 + SIGINT)
 
 // A failure that ends rodctl with `exit_code`; the message is for people.
 class ClientError : public std::runtime_error {
