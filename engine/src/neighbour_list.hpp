@@ -48,10 +48,14 @@ class NeighbourList {
     while (k > 0 && static_cast<std::size_t>(row[k - 1]) > i) --k;
     return k;
   }
-  // For each slot (i, k) with partner j < i: the slot of i in row j, so a pair evaluated once
-  // from its lower rod can be read from the higher one. Valid after refresh_mirrors().
-  const std::int32_t* mirrors(std::size_t i) const { return &mirror_[i * capacity_]; }
-  void refresh_mirrors(int threads);
+  // Each listed pair has one index in [0, pair_count()), numbered row by row over the partners
+  // above the row's rod; pair_index(i)[k] is the index of the pair in slot (i, k), seen from
+  // either rod. A pair evaluated once from its lower rod is read back by both through it, and
+  // the per-pair results need ~(pairs) entries rather than (rods × capacity). Valid after
+  // refresh_pair_index().
+  const std::int32_t* pair_index(std::size_t i) const { return &pair_index_[i * capacity_]; }
+  std::size_t pair_count() const { return pair_count_; }
+  void refresh_pair_index(int threads);
   double motion_bound(std::size_t i) const { return motion_bound_[i]; }
 
  private:
@@ -66,8 +70,10 @@ class NeighbourList {
   std::vector<std::int32_t> partners_;   // size × capacity_, row i sorted ascending
   std::vector<std::int32_t> count_;
   std::vector<double> motion_bound_;     // D_i [d]
-  std::vector<std::int32_t> mirror_;     // size × capacity_, see mirrors()
-  bool mirrors_valid_ = false;
+  std::vector<std::int32_t> pair_index_;  // size × capacity_, see pair_index()
+  std::vector<std::int32_t> pair_offset_; // first pair index of each row
+  std::size_t pair_count_ = 0;
+  bool pair_index_valid_ = false;
 };
 
 }  // namespace rods

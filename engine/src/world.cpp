@@ -32,7 +32,7 @@ struct World::Impl {
   NeighbourList neighbours;
   std::vector<ContactBody> bodies;       // hot copy, rebuilt in the drift phase
   std::vector<double> growth_factor;     // exp(a_g dt) per rod, for growth_factor_dt
-  std::vector<RodContact> pair_contacts;  // per list slot (i, k) with partner j > i
+  std::vector<RodContact> pair_contacts;  // per listed pair, see NeighbourList::pair_index
   double growth_factor_dt = -1.0;
   VirialField virial;
   Observables latest;
@@ -137,10 +137,9 @@ struct World::Impl {
     double max_overlap = 0.0;
     std::int64_t crossings = 0;
     int non_finite = 0;
-    // (a) Each pair once, lower index (= lower id) first, into the slot of the lower rod's row.
-    const std::size_t capacity = neighbours.capacity();
-    pair_contacts.resize(n * capacity);
-    neighbours.refresh_mirrors(threads());
+    // (a) Each pair once, lower index (= lower id) first, into its pair slot.
+    neighbours.refresh_pair_index(threads());
+    pair_contacts.resize(neighbours.pair_count());
 #pragma omp parallel for schedule(static) num_threads(threads()) \
     reduction(max : max_overlap) reduction(+ : crossings)
     for (std::size_t i = 0; i < n; ++i) {
@@ -156,15 +155,16 @@ struct World::Impl {
           __builtin_prefetch(&bodies[static_cast<std::size_t>(ahead[k])]);
         }
       }
+      const std::int32_t* pair = neighbours.pair_index(i);
       for (std::int32_t k = neighbours.first_above(i); k < count; ++k) {
         const RodContact c = rod_contact(bi, bodies[static_cast<std::size_t>(partners[k])], rod_law);
-        pair_contacts[i * capacity + static_cast<std::size_t>(k)] = c;
+        pair_contacts[static_cast<std::size_t>(pair[k])] = c;
         if (!c.touching) continue;
         max_overlap = std::max(max_overlap, c.overlap);
         if (c.crossing) crossings += 1;
       }
     }
-    // (b) Each rod sums its contacts in ascending partner id (j < i: the partner's slot, −F),
+    // (b) Each rod sums its contacts in ascending partner id (−F where the partner is lower),
     // then walls, drag and the second half kick.
 #pragma omp parallel for schedule(static) num_threads(threads()) \
     reduction(max : max_overlap) reduction(+ : non_finite)
@@ -175,14 +175,12 @@ struct World::Impl {
       double torque = 0.0;
       double wxx = 0.0, wxz = 0.0, wzx = 0.0, wzz = 0.0;
       const std::int32_t* partners = neighbours.partners(i);
-      const std::int32_t* mirrors = neighbours.mirrors(i);
+      const std::int32_t* pair = neighbours.pair_index(i);
       const std::int32_t count = neighbours.partner_count(i);
       for (std::int32_t k = 0; k < count; ++k) {
         const auto j = static_cast<std::size_t>(partners[k]);
         const bool i_is_low = i < j;
-        const RodContact& c = i_is_low
-            ? pair_contacts[i * capacity + static_cast<std::size_t>(k)]
-            : pair_contacts[j * capacity + static_cast<std::size_t>(mirrors[k])];
+        const RodContact& c = pair_contacts[static_cast<std::size_t>(pair[k])];
         if (!c.touching) continue;
         const Vec2 f = i_is_low ? c.force : -c.force;
         const Vec2 arm = c.point - ri;
