@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "../support/child_process.hpp"
+#include "../support/temp_dir.hpp"
 #include "rods/params.hpp"
 
 namespace rods::test {
@@ -30,93 +32,17 @@ inline Params small_channel() {
   return p;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string pattern = std::string(base != nullptr ? base : "/tmp") + "/rods-ckpt-test-XXXXXX";
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
-
-inline std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-inline void write_file(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+using testing::read_file;
+using testing::TempDir;
+using testing::write_file;
 
 // A child process running rodd with stdout and stderr in files.
-struct Child {
-  pid_t pid = -1;
-  std::string out_path, err_path;
-
-  std::string out() const { return read_file(out_path); }
-  std::string err() const { return read_file(err_path); }
-  // Exit code, or 128 + signal when it was killed.
-  int wait() {
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0) {
-      if (errno != EINTR) throw std::runtime_error("waitpid failed");
-    }
-    pid = -1;
-    if (WIFEXITED(status)) return WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-    return -1;
-  }
-  // True when the child has exited (and reaps it; `code` gets what wait() would return).
-  bool exited(int& code) {
-    int status = 0;
-    const pid_t r = ::waitpid(pid, &status, WNOHANG);
-    if (r == 0) return false;
-    pid = -1;
-    code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return true;
-  }
-  void signal(int signo) const { ::kill(pid, signo); }
-};
+using Child = testing::ChildProcess;
 
 inline Child spawn_rodd(const std::vector<std::string>& args, const std::string& log_prefix) {
-  Child child;
-  child.out_path = log_prefix + ".out";
-  child.err_path = log_prefix + ".err";
-  std::vector<std::string> argv_strings{RODD_PATH};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& s : argv_strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    const int out = ::open(child.out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open(child.err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    // Threads that sleep rather than spin at OpenMP barriers: on a shared, oversubscribed test
-    // machine spinning makes --threads 2 tens of times slower (results are the same either way).
-    ::setenv("OMP_WAIT_POLICY", "passive", 0);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  child.pid = pid;
-  return child;
+  std::vector<std::string> argv{RODD_PATH};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return testing::spawn_logged(std::move(argv), log_prefix);
 }
 
 // The value of the last `state_hash=` line of a process's stdout, or "".

@@ -26,44 +26,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../support/child_process.hpp"
+#include "../support/temp_dir.hpp"
+
 namespace rods::e2e {
 
 using Json = nlohmann::json;
 using namespace std::chrono_literals;
 
-inline std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
+inline std::string read_text(const std::string& path) { return testing::read_file(path); }
 inline void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
+  testing::write_file(path, text);
 }
 
-class TempDir {
- public:
-  TempDir() {
-    const char* base = std::getenv("TMPDIR");
-    std::string pattern = std::string(base != nullptr ? base : "/tmp") + "/rods-e2e-XXXXXX";
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    if (std::getenv("RODS_KEEP_TEST_DIRS") != nullptr) return;
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using testing::TempDir;
 
 // A 20 x 20 channel: ~65 rods once full (t ≈ 3); ~25 time units per wall second on one core.
 inline std::string small_config(const TempDir& dir, const std::string& extra = "") {
@@ -72,62 +48,10 @@ inline std::string small_config(const TempDir& dir, const std::string& extra = "
   return path;
 }
 
-struct Process {
-  pid_t pid = -1;
-  std::string out_path, err_path;
-
-  std::string out() const { return read_text(out_path); }
-  std::string err() const { return read_text(err_path); }
-  bool running() const { return pid > 0; }
-
-  // Exit code (128 + signal when killed), or nullopt when it is still running after `limit`.
-  std::optional<int> wait(std::chrono::milliseconds limit) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    for (;;) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid, &status, WNOHANG);
-      if (r == pid) {
-        pid = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      if (std::chrono::steady_clock::now() > end) return std::nullopt;
-      std::this_thread::sleep_for(10ms);
-    }
-  }
-  void signal(int signo) const {
-    if (pid > 0) ::kill(pid, signo);
-  }
-  void kill_and_reap() {
-    if (pid <= 0) return;
-    ::kill(pid, SIGKILL);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    pid = -1;
-  }
-};
+using Process = testing::ChildProcess;
 
 inline Process spawn(const std::vector<std::string>& args, const std::string& log_prefix) {
-  Process p;
-  p.out_path = log_prefix + ".out";
-  p.err_path = log_prefix + ".err";
-  std::vector<std::string> strings = args;
-  std::vector<char*> argv;
-  for (std::string& s : strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    const int out = ::open(p.out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open(p.err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    // Threads that sleep at OpenMP barriers: on a shared test machine spinning is much slower.
-    ::setenv("OMP_WAIT_POLICY", "passive", 0);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  p.pid = pid;
-  return p;
+  return testing::spawn_logged(args, log_prefix);
 }
 
 struct Result {
