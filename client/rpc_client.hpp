@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../server/exit_codes.hpp"
 #include "rods/proto/json.hpp"
 #include "rods/proto/response.hpp"
 
@@ -15,14 +16,15 @@ namespace rods::client {
 
 using proto::Json;
 
-// rodctl's exit codes (sysexits where one fits).
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitErrorReply = 1;     // the server refused the request
-inline constexpr int kExitUsage = 64;         // EX_USAGE
-inline constexpr int kExitNoConnection = 69;  // EX_UNAVAILABLE: cannot connect
-inline constexpr int kExitTimeout = 75;       // EX_TEMPFAIL: no reply in time
-inline constexpr int kExitMalformed = 76;     // EX_PROTOCOL: not a protocol message
-inline constexpr int kExitInterrupted = 130;  // Ctrl-C while waiting (128 + SIGINT)
+// rodctl's exit codes: the one table of server/exit_codes.hpp (header only).
+inline constexpr int kExitOk = server::kExitOk;
+inline constexpr int kExitErrorReply = server::kExitErrorReply;  // refused, not for a parameter
+inline constexpr int kExitUsage = server::kExitUsage;
+inline constexpr int kExitNoConnection = server::kExitUnavailable;  // cannot connect
+inline constexpr int kExitTimeout = server::kExitTempFail;          // no reply in time
+inline constexpr int kExitMalformed = server::kExitMalformed;
+inline constexpr int kExitConfig = server::kExitConfig;  // a parameter name or value was refused
+inline constexpr int kExitInterrupted = server::kExitInterrupted;
 
 // A failure that ends rodctl with `exit_code`; the message is for people.
 class ClientError : public std::runtime_error {

@@ -21,5 +21,5 @@ if [ -n "$out" ]; then
 fi
 grep -q '^Type=notify$' "$work/rodd.service"
 grep -q '^Restart=on-failure$' "$work/rodd.service"
-grep -q '^RestartPreventExitStatus=64 65 66 78$' "$work/rodd.service"
+grep -q '^RestartPreventExitStatus=64 65 66 77 78$' "$work/rodd.service"
 echo "deploy/rodd.service: systemd-analyze verify clean"

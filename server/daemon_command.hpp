@@ -27,10 +27,10 @@ struct DaemonOptions {
   double idle_timeout_s = 600.0;
   double write_timeout_s = 30.0;
   int max_clients = 64;
+  double auth_timeout_s = 10.0;       // off loopback: time to send auth after connecting
+  int max_unauthenticated = 8;        // off loopback: connections waiting to authenticate
   std::string replay;                 // --batch --replay JOURNAL
 };
-
-inline constexpr int kExitUnavailable = 69;  // EX_UNAVAILABLE: cannot listen on --bind/--port
 
 // Adds --bind, --port, --paused, --idle-timeout, --write-timeout, --max-clients, --replay.
 void add_daemon_options(CLI::App& app, DaemonOptions& options);

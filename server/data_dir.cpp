@@ -38,25 +38,31 @@ CheckpointStore open_store(const std::string& dir, int keep) {
 
 DataDir::DataDir(std::string path, int keep_checkpoints)
     : path_(create_dir(path)), store_(open_store(path_, keep_checkpoints)) {
-  const std::string lock_path = path_ + "/rodd.lock";
-  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // The lock is a flock on the directory itself, not on a file in it: a directory cannot be
+  // unlinked while it holds files, and no file that someone deletes or leaves behind can let a
+  // second rodd in. The kernel drops the lock when the process ends, however it ends.
+  lock_fd_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (lock_fd_ < 0) {
-    throw DataDirError(kExitCantCreate,
-                       "cannot create '" + lock_path + "': " + std::strerror(errno));
+    throw DataDirError(kExitCantCreate, "cannot open data directory '" + path_ + "': " + std::strerror(errno));
   }
+  const std::string pid_path = path_ + "/rodd.lock";
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    std::ifstream in(lock_path);
+    std::ifstream in(pid_path);
     std::string pid;
     std::getline(in, pid);
     ::close(lock_fd_);
     lock_fd_ = -1;
-    throw DataDirError(kExitTempFail, "data directory '" + path_ + "' is in use by another rodd" +
-                                          (pid.empty() ? "" : " (pid " + pid + ")") +
-                                          "; stop it first or choose another --data-dir");
+    throw DataDirError(kExitInUse, "data directory '" + path_ + "' is in use by another rodd" +
+                                       (pid.empty() ? "" : " (pid " + pid + ")") +
+                                       "; stop it first or choose another --data-dir");
   }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(lock_fd_, 0) == 0) {
-    [[maybe_unused]] const ssize_t w = ::write(lock_fd_, pid.data(), pid.size());
+  // rodd.lock only tells people who holds the lock.
+  try {
+    write_file_atomically(pid_path, std::to_string(::getpid()) + "\n");
+  } catch (const CheckpointWriteError& err) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw DataDirError(kExitCantCreate, err.what());
   }
   store_.remove_temporaries();
 }

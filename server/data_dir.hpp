@@ -1,7 +1,7 @@
 // The data directory of a run (--data-dir):
 //
 //   DIR/run.toml                 the resolved parameters the run started with
-//   DIR/rodd.lock                held (flock) by the rodd using DIR; holds its pid
+//   DIR/rodd.lock                the pid of the rodd using DIR (the lock is a flock on DIR)
 //   DIR/checkpoints/             a rods::CheckpointStore: ckpt-<step>.rods, LATEST, ...
 #pragma once
 
@@ -27,7 +27,7 @@ class DataDirError : public std::runtime_error {
 
 class DataDir {
  public:
-  // Creates the directory, takes its lock (one rodd per directory) and removes temporary files
+  // Creates the directory, takes its lock (one rodd per directory: a flock on DIR itself) and removes temporary files
   // left by an interrupted checkpoint write. Throws DataDirError.
   DataDir(std::string path, int keep_checkpoints);
   ~DataDir();
@@ -47,7 +47,7 @@ class DataDir {
 
  private:
   std::string path_;
-  int lock_fd_ = -1;
+  int lock_fd_ = -1;  // DIR itself, flocked
   CheckpointStore store_;
 };
 

@@ -68,25 +68,12 @@ std::string create_token_file(const std::string& data_dir) {
     token += kHex[b & 15];
   }
   const std::string path = data_dir + "/token";
-  const std::string tmp = data_dir + "/.token.tmp";
-  const int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  if (out < 0) throw std::runtime_error("cannot create '" + tmp + "': " + std::strerror(errno));
-  ::fchmod(out, 0600);  // whatever the umask
-  const std::string line = token + "\n";
-  const bool ok = ::write(out, line.data(), line.size()) == static_cast<ssize_t>(line.size()) &&
-                  ::fsync(out) == 0;
-  ::close(out);
-  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot write the token file '" + path + "': " + std::strerror(errno));
+  try {
+    write_file_atomically(path, token + "\n", {}, 0600);
+  } catch (const CheckpointWriteError& err) {
+    throw std::runtime_error("cannot write the token file '" + path + "': " + err.what());
   }
   return token;
-}
-
-bool is_loopback_address(const std::string& host) {
-  if (host == "localhost") return true;
-  boost::system::error_code ec;
-  const auto address = boost::asio::ip::make_address(host, ec);
-  return !ec && address.is_loopback();
 }
 
 bool notify_systemd(const std::string& state) {

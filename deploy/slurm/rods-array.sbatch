@@ -25,8 +25,8 @@
 #   stopped-term    SIGTERM/SIGINT (scancel, preemption, the time limit itself): checkpoint and
 #                   stop; no self-requeue (Slurm's preemption requeue or `rods-sweep` resubmits)
 #                                                                                  -> exit 75
-#   busy            another rodd holds the data directory (the run was submitted twice): exit 75
-#                   without a requeue
+#   busy            another rodd holds the data directory (the run was submitted twice): rodd
+#                   exits 77 and so does the task, without a requeue
 #   failed-<rc>     rodd failed (bad config 78, damaged checkpoints 65, ...); not requeued -> rc
 #
 # Without Slurm (to try a run file by hand): RODS_TASK_ID=k rods-array.sbatch RUNS_FILE OUT_DIR.
@@ -166,7 +166,7 @@ if ((rc == 0)) && [[ $hash_line =~ ^state_hash=([0-9a-f]{16})$ ]]; then
 elif [[ -n $stop_reason ]] && ((rc == 0 || rc == 75 || rc == 128 + 15)); then
   # 143: the SIGTERM reached rodd before its handler was installed; its checkpoints are intact
   outcome=stopped-$(tr '[:upper:]' '[:lower:]' <<<"$stop_reason")
-elif ((rc == 75)) && grep -q 'is in use by another rodd' "$run_dir/logs/rodd-$segment.err"; then
+elif ((rc == 77)); then
   outcome=busy  # another task runs this run (submitted twice): leave it to that one
 elif ((rc == 75)); then
   outcome=walltime

@@ -24,6 +24,8 @@
 // is stored: World(params, state) rebuilds it and continues bit-identically.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -139,9 +141,10 @@ class SimulatedCrash : public std::runtime_error {
 
 // `bytes` to `path` durably and atomically: temporary file ".<name>.tmp" in the same directory,
 // write, fsync, rename, fsync of the directory. A reader sees the old file or the new one,
-// never a mix. Throws CheckpointWriteError.
+// never a mix. The temporary is created afresh (O_EXCL | O_NOFOLLOW: a symlink planted at its
+// name is removed, never written through) with exactly `mode`. Throws CheckpointWriteError.
 void write_file_atomically(const std::string& path, std::string_view bytes,
-                           const CheckpointWriteHook& hook = {});
+                           const CheckpointWriteHook& hook = {}, mode_t mode = 0644);
 // checkpoint_bytes + write_file_atomically. Returns the number of bytes written.
 std::size_t write_checkpoint(const std::string& path, const Checkpoint& checkpoint,
                              const CheckpointWriteHook& hook = {});

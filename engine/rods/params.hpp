@@ -121,6 +121,8 @@ std::vector<std::string> changed_params(const Params& before, const Params& afte
 // TOML: flat keys, one per parameter, named as in `param_specs()`. Unknown keys, wrong types and
 // out-of-range values are errors naming the key, the value and the allowed range.
 Params params_from_toml(std::string_view text, std::string_view source_name);
+// A config file must be a regular file of at most kMaxConfigBytes (a full config is ~5 KB).
+inline constexpr std::size_t kMaxConfigBytes = 1 << 20;
 Params params_from_toml_file(const std::string& path);
 std::string params_to_toml(const Params& params);
 

@@ -527,15 +527,34 @@ std::pair<std::string, std::string> split_path(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// The temporary file is always a new file of ours: whatever lies at its name (a stale temporary,
+// or a symlink planted there to make us overwrite another file) is unlinked, never followed,
+// and O_EXCL | O_NOFOLLOW refuse anything that appears there in between.
+int create_temporary(const std::string& tmp, mode_t mode) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (::unlink(tmp.c_str()) != 0 && errno != ENOENT) write_failed("removal of stale", tmp, errno);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
+    if (fd >= 0) {
+      ::fchmod(fd, mode);  // exactly `mode`, whatever the umask
+      return fd;
+    }
+    if (errno != EEXIST) write_failed("create", tmp, errno);
+  }
+  write_failed("create (something keeps appearing at its name)", tmp, EEXIST);
+}
+
+}  // namespace
+
 void write_file_atomically(const std::string& path, std::string_view bytes,
-                           const CheckpointWriteHook& hook) {
+                           const CheckpointWriteHook& hook, mode_t mode) {
   const auto [dir, name] = split_path(path);
   const std::string tmp = (dir == "/" ? "" : dir) + "/." + name + ".tmp";
   auto stage = [&](CheckpointWriteStage s) {
     if (hook) hook(s, path);
   };
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) write_failed("create", tmp, errno);
+  int fd = create_temporary(tmp, mode);
   bool renamed = false;
   auto cleanup = [&] {
     if (fd >= 0) ::close(fd);

@@ -1,4 +1,5 @@
 // TOML reading and writing of Params (toml++). Flat keys, named as in the parameter table.
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <toml++/toml.h>
@@ -59,11 +60,27 @@ Params params_from_toml(std::string_view text, std::string_view source_name) {
 }
 
 Params params_from_toml_file(const std::string& path) {
+  // A config is a small regular file: a directory would otherwise read as empty (all defaults)
+  // and /dev/zero or a FIFO would be read without bound.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::is_regular_file(status)) {
+    throw ParamError("", path, "a regular TOML file",
+                     "config file '" + path + "' is not a regular file" +
+                         (std::filesystem::is_directory(status) ? " (it is a directory)" : "") +
+                         "; give the path of a TOML file (rodd --print-config writes one)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParamError("", path, "a readable TOML file", "cannot open config file '" + path + "'");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return params_from_toml(buffer.str(), path);
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes) {
+    throw ParamError("", path, "at most " + std::to_string(kMaxConfigBytes) + " bytes",
+                     "config file '" + path + "' is larger than " + std::to_string(kMaxConfigBytes) +
+                         " bytes; a config holds one short line per parameter");
+  }
+  return params_from_toml(text, path);
 }
 
 std::string params_to_toml(const Params& params) {

@@ -205,5 +205,29 @@ TEST(CheckpointFaults, StaleTemporariesAreRemoved) {
   EXPECT_TRUE(temporaries(store.dir()).empty());
 }
 
+
+// A symlink planted at the temporary file's name (issue 14 item 3) is replaced, never written
+// through: the file it points to keeps its bytes, and the checkpoint is written all the same.
+TEST(CheckpointFaults, APlantedSymlinkAtTheTemporaryNameIsNeverFollowed) {
+  TempDir dir;
+  CheckpointStore store(dir / "ck", 3);
+  const std::string victim = dir / "victim";
+  test::write_file(victim, "precious");
+  for (const std::string tmp : {".ckpt-000000000300.rods.tmp", ".LATEST.tmp"}) {
+    fs::create_symlink(victim, dir / ("ck/" + tmp));
+  }
+  store.write(at_step(300));
+  EXPECT_EQ(test::read_file(victim), "precious");
+  EXPECT_EQ(store.load_newest()->info.step, 300);
+  EXPECT_TRUE(temporaries(store.dir()).empty());
+  // The same for any file written atomically, here with a private mode (the token file's).
+  const std::string token = dir / "token";
+  fs::create_symlink(victim, dir / ".token.tmp");
+  write_file_atomically(token, "secret\n", {}, 0600);
+  EXPECT_EQ(test::read_file(victim), "precious");
+  EXPECT_EQ(test::read_file(token), "secret\n");
+  EXPECT_EQ(fs::status(token).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+}
+
 }  // namespace
 }  // namespace rods

@@ -212,7 +212,7 @@ TEST(DaemonCore, StartupErrorsExitWithSysexitsCodes) {
     Rodd first(dir, dir / "d", {"--config", config, "--paused"});
     ASSERT_TRUE(first.started());
     // The same directory is locked by the running rodd; another port is taken.
-    EXPECT_EQ(start({"--data-dir", dir / "d", "--restart", "auto"}, "locked"), 75);
+    EXPECT_EQ(start({"--data-dir", dir / "d", "--restart", "auto"}, "locked"), 77);
     EXPECT_EQ(start({"--data-dir", dir / "e", "--config", config, "--port", std::to_string(first.port())}, "busy"), 69);
     EXPECT_EQ(rodctl({"--endpoint-file", first.endpoint_file(), "shutdown"}, dir / "down").code, 0);
     EXPECT_EQ(first.wait(20000ms).value_or(-1), 0);
