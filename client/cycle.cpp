@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "rods/proto/limits.hpp"
+
 namespace rods::client {
 namespace {
 
@@ -31,7 +33,10 @@ CyclePlan make_cycle(const std::string& name, double from, double to, double ste
                                 std::to_string(to) + " - " + std::to_string(from) + ") / " +
                                 std::to_string(step) + " = " + std::to_string(steps));
   }
-  if (n > 4999) throw std::invalid_argument("a cycle holds at most 9999 stages (the schedule limit)");
+  if (static_cast<std::size_t>(2 * n + 1) > proto::kMaxScheduleItems) {
+    throw std::invalid_argument("a cycle of " + std::to_string(2 * n + 1) + " stages is longer than one schedule add takes (" +
+                                std::to_string(proto::kMaxScheduleItems) + " items); use a larger --step");
+  }
   CyclePlan plan;
   plan.name = name;
   plan.start = start;

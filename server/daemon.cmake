@@ -7,9 +7,12 @@ add_library(rods_daemon STATIC
   daemon_command.cpp
   endpoint.cpp
   journal.cpp
+  listener.cpp
   param_json.cpp
   pending_changes.cpp
+  record_cadence.cpp
   request_handler.cpp
+  sample_json.cpp
   session.cpp
   sim_runner.cpp
   tcp_server.cpp)
@@ -31,7 +34,8 @@ if(RODS_FUZZ)
   endif()
   set(RODS_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
   target_compile_options(rods_proto PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-  add_executable(rods_request_fuzzer fuzz/request_fuzzer.cpp request_handler.cpp param_json.cpp)
+  add_executable(rods_request_fuzzer fuzz/request_fuzzer.cpp request_handler.cpp param_json.cpp
+    record_cadence.cpp)
   target_include_directories(rods_request_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(rods_request_fuzzer PRIVATE ${RODS_FUZZ_FLAGS})
   target_link_options(rods_request_fuzzer PRIVATE ${RODS_FUZZ_FLAGS})

@@ -309,20 +309,15 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   SessionLimits limits;
   limits.idle_timeout_s = d.idle_timeout_s;
   limits.write_timeout_s = d.write_timeout_s;
-  asio::io_context io;
-  std::unique_ptr<TcpServer> server;
-  try {
-    server = std::make_unique<TcpServer>(io, handler, d.bind, static_cast<unsigned short>(d.port),
-                                         d.max_clients, limits);
-  } catch (const std::exception& err) {
-    throw Fail{kExitUnavailable, "cannot listen on " + d.bind + ":" + std::to_string(d.port) + ": " +
-                                     err.what() + "; choose another --port (0 picks a free one)"};
-  }
+  limits.auth_timeout_s = d.auth_timeout_s;
+  auto server = std::make_unique<TcpServer>(io, handler, std::move(*acceptor), d.max_clients, limits,
+                                            d.max_unauthenticated);
   runner.on_publish([&server](const std::shared_ptr<const Snapshot>& s) { server->publish(s); });
   runner.on_exit([&server] { server->shut_down(); });
 
   std::signal(SIGPIPE, SIG_IGN);
   install_signal_handlers();
+  for (const std::string& path : endpoint_file_paths(dir->path())) remove_on_abort(path);
   server->start();
   std::string endpoint_path;
   try {
@@ -370,12 +365,20 @@ void add_daemon_options(CLI::App& app, DaemonOptions& d) {
   app.add_flag("--paused", d.start_paused, "daemon: start paused (a restart keeps the run's own state)");
   app.add_option("--idle-timeout", d.idle_timeout_s, "daemon: seconds after which a silent client is closed")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(rods::cli::positive_decimal());
   app.add_option("--write-timeout", d.write_timeout_s,
                  "daemon: seconds a reply may take to reach a client before it is disconnected")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(rods::cli::positive_decimal());
   app.add_option("--max-clients", d.max_clients, "daemon: most simultaneous connections")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--auth-timeout", d.auth_timeout_s,
+                 "daemon, off loopback: seconds a new connection has to send auth")
+      ->capture_default_str()
+      ->check(rods::cli::positive_decimal());
+  app.add_option("--max-unauthenticated", d.max_unauthenticated,
+                 "daemon, off loopback: most connections waiting to authenticate at once")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
   app.add_option("--replay", d.replay,

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "param_json.hpp"
+#include "record_cadence.hpp"
 #include "rods/proto/limits.hpp"
 #include "rods/proto/method_table.hpp"
 
@@ -78,6 +79,9 @@ std::optional<RpcError> check_param_change(const Params& params, const std::stri
     return make_error(ErrorCode::kOutOfRange, err.what(),
                       {{"field", prefix + "value"}, {"value", param_value_json(value)},
                        {"allowed", allowed_json(*spec)}});
+  }
+  if (auto why = record_cadence_violation(next, name)) {
+    return make_error(ErrorCode::kOutOfRange, *why, {{"field", prefix + "value"}, {"value", param_value_json(value)}});
   }
   return std::nullopt;
 }
@@ -162,7 +166,11 @@ void RequestHandler::hello(const proto::Request& r, SessionState& session, Compl
                     {{"field", "protocol_version"}, {"value", version}, {"allowed", {1}}}));
     return;
   }
-  if (auto c = r.params.find("client"); c != r.params.end()) session.client = c->get<std::string>();
+  if (auto c = r.params.find("client"); c != r.params.end()) {
+    session.client = c->get<std::string>();
+    // As JSON: a client name cannot forge log lines with newlines or escape codes.
+    spdlog::info("client {} is {}", session.peer, Json(session.client).dump());
+  }
   Json limits = {{"max_line_bytes", proto::kMaxLineBytes},
                  {"max_depth", proto::kMaxJsonDepth},
                  {"max_clients", config_.max_clients},

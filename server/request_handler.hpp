@@ -37,6 +37,7 @@ struct Subscription {
 // What the handler keeps per connection.
 struct SessionState {
   bool authenticated = false;
+  std::string peer;                       // address:port of the connection, for the log
   std::string client;                     // from hello
   std::optional<Subscription> subscription;
 };

@@ -29,17 +29,24 @@ Session::Session(tcp::socket socket, SessionHost& host)
       host_(host),
       reader_(host.limits().max_line_bytes),
       idle_timer_(host.io()),
-      write_timer_(host.io()) {
+      write_timer_(host.io()),
+      auth_timer_(host.io()) {
   boost::system::error_code ec;
   const auto endpoint = socket_.remote_endpoint(ec);
   peer_ = ec ? "?" : endpoint.address().to_string() + ":" + std::to_string(endpoint.port());
+  state_.peer = peer_;
   socket_.set_option(tcp::no_delay(true), ec);
 }
 
 void Session::start() {
   last_line_ = std::chrono::steady_clock::now();
   arm_idle_timer();
+  if (!authenticated()) arm_auth_timer();
   do_read();
+}
+
+bool Session::authenticated() const {
+  return !host_.handler().auth_required() || state_.authenticated;
 }
 
 void Session::stop() {
@@ -48,6 +55,7 @@ void Session::stop() {
   boost::system::error_code ec;
   idle_timer_.cancel();
   write_timer_.cancel();
+  auth_timer_.cancel();
   socket_.shutdown(tcp::socket::shutdown_both, ec);
   socket_.close(ec);
   host_.session_closed(shared_from_this());
@@ -253,6 +261,26 @@ void Session::arm_idle_timer() {
     }
     self->arm_idle_timer();
   });
+}
+
+void Session::arm_auth_timer() {
+  auth_timer_.expires_after(seconds(host_.limits().auth_timeout_s));
+  auth_timer_.async_wait([weak = std::weak_ptr<Session>(shared_from_this())](const boost::system::error_code& ec) {
+    if (ec) return;
+    auto self = weak.lock();
+    if (!self || self->stopped_ || self->closing_ || self->authenticated()) return;
+    self->refuse_unauthenticated("no auth within " + fmt::format("{:g}", self->host_.limits().auth_timeout_s) +
+                                 " s of connecting");
+  });
+}
+
+void Session::refuse_unauthenticated(const std::string& why) {
+  if (closing()) return;
+  spdlog::warn("client {}: {}: disconnected", peer_, why);
+  send(proto::encode_error(make_error(ErrorCode::kUnauthorized,
+                                      why + "; send auth with the token from <data-dir>/token first "
+                                            "(the connection is closed now)")));
+  close_after_flush();
 }
 
 }  // namespace rods::server

@@ -34,6 +34,9 @@ struct SessionLimits {
   std::size_t pause_handling_bytes = 4 << 20; // no new request is handled beyond this backlog
   std::size_t max_queued_bytes = (std::size_t{64} << 20) + (1 << 20);  // disconnect beyond
   std::size_t max_waiting_lines = 256;    // stop reading while this many requests wait
+  // Off loopback a connection must authenticate this soon, so that silent connections cannot
+  // hold the client slots for the idle timeout (TcpServer also caps how many may be waiting).
+  double auth_timeout_s = 10.0;
 };
 
 class Session;
@@ -61,6 +64,13 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_snapshot(const std::shared_ptr<const Snapshot>& snapshot);
 
   const std::string& peer() const { return peer_; }
+  // False while the server requires a token this connection has not sent yet.
+  bool authenticated() const;
+  // True once it is being closed (it no longer counts against the server's limits).
+  bool closing() const { return closing_ || stopped_; }
+  std::chrono::steady_clock::time_point connected_at() const { return connected_at_; }
+  // Closes a connection that has not authenticated, telling it why.
+  void refuse_unauthenticated(const std::string& why);
 
  private:
   void do_read();
@@ -71,6 +81,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void send(std::string line);
   void do_write();
   void arm_idle_timer();
+  void arm_auth_timer();
   void maybe_finish_closing();
 
   asio::ip::tcp::socket socket_;
@@ -91,7 +102,9 @@ class Session : public std::enable_shared_from_this<Session> {
   bool stopped_ = false;
   asio::steady_timer idle_timer_;
   asio::steady_timer write_timer_;
+  asio::steady_timer auth_timer_;
   std::chrono::steady_clock::time_point last_line_;
+  std::chrono::steady_clock::time_point connected_at_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace rods::server

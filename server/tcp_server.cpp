@@ -8,19 +8,15 @@ namespace rods::server {
 
 using tcp = asio::ip::tcp;
 
-TcpServer::TcpServer(asio::io_context& io, RequestHandler& handler, const std::string& host,
-                     unsigned short port, int max_clients, SessionLimits limits)
+TcpServer::TcpServer(asio::io_context& io, RequestHandler& handler, tcp::acceptor acceptor,
+                     int max_clients, SessionLimits limits, int max_unauthenticated)
     : io_(io),
       handler_(handler),
-      acceptor_(io),
+      acceptor_(std::move(acceptor)),
       max_clients_(max_clients),
+      max_unauthenticated_(max_unauthenticated),
       limits_(limits),
       grace_timer_(io) {
-  const tcp::endpoint endpoint(asio::ip::make_address(host), port);
-  acceptor_.open(endpoint.protocol());
-  acceptor_.set_option(tcp::acceptor::reuse_address(true));
-  acceptor_.bind(endpoint);
-  acceptor_.listen(asio::socket_base::max_listen_connections);
   const tcp::endpoint bound = acceptor_.local_endpoint();
   host_ = bound.address().to_string();
   port_ = bound.port();
@@ -32,8 +28,10 @@ void TcpServer::do_accept() {
   acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
     if (shutting_down_ || !acceptor_.is_open()) return;
     if (!ec) {
-      if (static_cast<int>(sessions_.size()) >= max_clients_) {
-        refuse(std::move(socket));
+      if (handler_.auth_required()) evict_unauthenticated();
+      if (static_cast<int>(live_count()) >= max_clients_) {
+        refuse(std::move(socket), std::to_string(max_clients_) +
+                                      " clients are already connected; close one and retry");
       } else {
         auto session = std::make_shared<Session>(std::move(socket), *this);
         sessions_.insert(session);
@@ -47,12 +45,37 @@ void TcpServer::do_accept() {
   });
 }
 
-void TcpServer::refuse(tcp::socket socket) {
+std::size_t TcpServer::live_count() const {
+  std::size_t n = 0;
+  for (const auto& s : sessions_) n += s->closing() ? 0 : 1;
+  return n;
+}
+
+std::size_t TcpServer::unauthenticated_count() const {
+  std::size_t n = 0;
+  for (const auto& s : sessions_) n += s->closing() || s->authenticated() ? 0 : 1;
+  return n;
+}
+
+void TcpServer::evict_unauthenticated() {
+  while (static_cast<int>(unauthenticated_count()) >= max_unauthenticated_ ||
+         static_cast<int>(live_count()) >= max_clients_) {
+    std::shared_ptr<Session> oldest;
+    for (const auto& s : sessions_) {
+      if (s->closing() || s->authenticated()) continue;
+      if (!oldest || s->connected_at() < oldest->connected_at()) oldest = s;
+    }
+    if (!oldest) return;
+    oldest->refuse_unauthenticated("a newer connection needs the slot of the oldest one waiting to "
+                                   "authenticate (at most " + std::to_string(max_unauthenticated_) + " may wait)");
+  }
+}
+
+void TcpServer::refuse(tcp::socket socket, const std::string& why) {
   auto s = std::make_shared<tcp::socket>(std::move(socket));
-  auto line = std::make_shared<std::string>(proto::encode_error(proto::make_error(
-      proto::ErrorCode::kTooManyClients,
-      std::to_string(max_clients_) + " clients are already connected; close one and retry")));
-  spdlog::warn("refused a client: {} clients connected", sessions_.size());
+  auto line = std::make_shared<std::string>(
+      proto::encode_error(proto::make_error(proto::ErrorCode::kTooManyClients, why)));
+  spdlog::warn("refused a client: {} ({} connected)", why, sessions_.size());
   asio::async_write(*s, asio::buffer(*line), [s, line](const boost::system::error_code&, std::size_t) {
     boost::system::error_code ignored;
     s->shutdown(tcp::socket::shutdown_both, ignored);

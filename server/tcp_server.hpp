@@ -16,9 +16,12 @@ namespace rods::server {
 
 class TcpServer final : public SessionHost {
  public:
-  // Binds and listens; throws boost::system::system_error when it cannot.
-  TcpServer(asio::io_context& io, RequestHandler& handler, const std::string& host,
-            unsigned short port, int max_clients, SessionLimits limits);
+  // Serves on `acceptor`, already listening (listener.hpp). Of the `max_clients` connections,
+  // at most `max_unauthenticated` may be waiting to authenticate (when the handler requires
+  // auth): a new connection beyond that, or beyond `max_clients`, closes the oldest one still
+  // waiting, so that connections without the token never lock out those with it.
+  TcpServer(asio::io_context& io, RequestHandler& handler, asio::ip::tcp::acceptor acceptor,
+            int max_clients, SessionLimits limits, int max_unauthenticated = 8);
 
   unsigned short port() const { return port_; }
   const std::string& host() const { return host_; }
@@ -40,7 +43,12 @@ class TcpServer final : public SessionHost {
 
  private:
   void do_accept();
-  void refuse(asio::ip::tcp::socket socket);
+  void refuse(asio::ip::tcp::socket socket, const std::string& why);
+  // Makes room for a new connection by closing the oldest one still waiting to authenticate,
+  // while the limits are reached; false when none waits.
+  void evict_unauthenticated();
+  std::size_t live_count() const;
+  std::size_t unauthenticated_count() const;
   void maybe_stopped();
 
   asio::io_context& io_;
@@ -49,6 +57,7 @@ class TcpServer final : public SessionHost {
   std::string host_;
   unsigned short port_ = 0;
   int max_clients_;
+  int max_unauthenticated_;
   SessionLimits limits_;
   std::set<std::shared_ptr<Session>> sessions_;
   bool shutting_down_ = false;

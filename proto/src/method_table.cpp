@@ -6,7 +6,7 @@
 
 #include "embedded_schemas.hpp"
 #include "rods/proto/error.hpp"
-#include "suggest.hpp"
+#include "rods/proto/suggest.hpp"
 
 namespace rods::proto {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "json_text.hpp"
 #include "rods/proto/limits.hpp"
-#include "suggest.hpp"
+#include "rods/proto/suggest.hpp"
 
 namespace rods::proto {
 namespace {

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <set>
 #include <vector>
 
-#include "suggest.hpp"
+#include "rods/proto/suggest.hpp"
 
 namespace rods::proto {
 namespace {
@@ -425,6 +426,15 @@ std::optional<SchemaViolation> check(const Json& schema, Json& value, const std:
     }
     if (contains(types, "integer") && !contains(types, "number") && is_integral_double(value)) {
       value = static_cast<std::int64_t>(value.get<double>());
+    }
+    // The protocol's integers are 64-bit (steps, ids): 2^63 and beyond must be refused here, not
+    // wrap around into a negative step later.
+    if (contains(types, "integer") && !contains(types, "number") && value.is_number_unsigned() &&
+        value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+      return violation(field,
+                       label(field) + " must be an integer below 2^63 = 9223372036854775808; got " +
+                           excerpt(value),
+                       value, constraint_of(schema));
     }
   }
   if (const auto it = schema.find("enum"); it != schema.end() && !value_in(value, *it)) {

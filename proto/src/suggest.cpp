@@ -1,4 +1,4 @@
-#include "suggest.hpp"
+#include "rods/proto/suggest.hpp"
 
 #include <algorithm>
 

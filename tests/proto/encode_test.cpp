@@ -130,7 +130,6 @@ TEST(RoundTrip, NotificationThroughEncodeAndParse) {
 }
 
 TEST(ParseResponse, MalformedServerOutputIsADistinctOutcome) {
-  EXPECT_EQ(kExitProtocolError, 76);
   const std::vector<std::string> bad = {
       "",
       "hello",

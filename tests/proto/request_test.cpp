@@ -7,6 +7,7 @@
 
 #include "rods/proto/encode.hpp"
 #include "rods/proto/limits.hpp"
+#include "rods/proto/method_table.hpp"
 #include "rods/proto/response.hpp"
 
 namespace rods::proto {
@@ -269,6 +270,49 @@ TEST(ParseRequest, NeverThrowsOnGarbageOrMutatedRequests) {
       ASSERT_NO_THROW((void)encode_error(*error));
     }
   }
+}
+
+// Issue 14 item 20: 2^63 does not wrap around to -2^63 ("... is in the past"): it is refused as
+// invalid params, in a set and inside a schedule's items alike; 2^63 - 1 still parses.
+TEST(ParseRequest, IntegersBeyondSixtyFourBitsAreInvalidParams) {
+  const RpcError set = rejected(parse_request(
+      R"({"jsonrpc":"2.0","id":1,"method":"set","params":{"name":"mu","value":0.2,"at_step":9223372036854775808}})"));
+  EXPECT_EQ(set.code, to_int(ErrorCode::kInvalidParams));
+  EXPECT_NE(set.message.find("at_step"), std::string::npos) << set.message;
+  EXPECT_NE(set.message.find("9223372036854775808"), std::string::npos) << set.message;
+  const RpcError item = rejected(parse_request(
+      R"({"jsonrpc":"2.0","id":1,"method":"schedule","params":{"action":"add","items":[{"name":"mu","value":0.2,"at_step":18446744073709551615}]}})"));
+  EXPECT_EQ(item.code, to_int(ErrorCode::kInvalidParams));
+  const Request largest = accepted(parse_request(
+      R"({"jsonrpc":"2.0","id":1,"method":"set","params":{"name":"mu","value":0.2,"at_step":9223372036854775807}})"));
+  EXPECT_EQ(largest.params.at("at_step").get<std::int64_t>(), 9223372036854775807LL);
+}
+
+// Issue 14 item 23: the schema's bounds on `schedule add` and the request line limit agree: the
+// most items the schema takes, each as long as it allows, still fit in one line; one more item,
+// or a longer name, is refused by the schema (-32602), never by the line cap.
+TEST(ParseRequest, TheLargestScheduleAddFitsOneRequestLine) {
+  auto schedule_line = [](std::size_t n, std::size_t name_bytes) {
+    Json items = Json::array();
+    for (std::size_t k = 0; k < n; ++k) {
+      items.push_back({{"name", std::string(name_bytes, 'n')},
+                       {"value", std::string(kMaxScheduleNameBytes, 'v')},
+                       {"at_time", 1.2345678901234567e+300}});
+    }
+    return Json{{"jsonrpc", "2.0"}, {"id", 9223372036854775807LL}, {"method", "schedule"},
+                {"params", {{"action", "add"}, {"items", items}}}}.dump();
+  };
+  const std::string largest = schedule_line(kMaxScheduleItems, kMaxScheduleNameBytes);
+  EXPECT_LE(largest.size(), kMaxLineBytes);
+  EXPECT_EQ(accepted(parse_request(largest)).params.at("items").size(), kMaxScheduleItems);
+  EXPECT_EQ(rejected(parse_request(schedule_line(kMaxScheduleItems + 1, 1))).code,
+            to_int(ErrorCode::kInvalidParams));
+  EXPECT_EQ(rejected(parse_request(schedule_line(1, kMaxScheduleNameBytes + 1))).code,
+            to_int(ErrorCode::kInvalidParams));
+  const Json& items = MethodTable::builtin().find("schedule")->params.at("properties").at("items");
+  EXPECT_EQ(items.at("maxItems").get<std::size_t>(), kMaxScheduleItems);
+  EXPECT_EQ(items.at("items").at("properties").at("name").at("maxLength").get<std::size_t>(),
+            kMaxScheduleNameBytes);
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ TEST(Schema, IntegerAcceptsIntegralDoublesAndNormalizesThem) {
   EXPECT_EQ(value.get<std::int64_t>(), 12);
   EXPECT_EQ(field_of(schema, 12.5), "");
   EXPECT_EQ(field_of(schema, 1e300), "");  // integral, but beyond int64
-  EXPECT_EQ(field_of(schema, std::uint64_t{18446744073709551615u}), "ok");
+  EXPECT_EQ(field_of(schema, std::uint64_t{18446744073709551615u}), "");  // beyond int64 too
   EXPECT_EQ(field_of(schema, true), "");
   // A number-or-integer schema leaves doubles alone.
   Json number = 12.0;

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "cycle.hpp"
+#include "rods/proto/request.hpp"
+#include "rods/proto/limits.hpp"
 
 namespace rods::client {
 namespace {
@@ -43,6 +45,18 @@ TEST(Cycle, RefusesCyclesThatMakeNoSense) {
   EXPECT_THROW(make_cycle("mu", 0.1, 0.8, 0.0, 10, 0), std::invalid_argument);
   EXPECT_THROW(make_cycle("mu", 0.1, 0.8, 0.1, 0, 0), std::invalid_argument);
   EXPECT_THROW(make_cycle("mu", 0.0, 1.0, 1e-5, 10, 0), std::invalid_argument);  // too many stages
+}
+
+// Issue 14 item 23: the longest cycle rodctl plans is one schedule add the server takes, and
+// its request fits in one line.
+TEST(Cycle, TheLongestCycleIsOneScheduleAddThatFitsALine) {
+  const CyclePlan longest = make_cycle("mu", 0.0, 0.249, 0.001, 1.5, 12345.5);
+  EXPECT_EQ(longest.stages.size(), 499u);
+  const std::string line = proto::Json{{"jsonrpc", "2.0"}, {"id", 1}, {"method", "schedule"},
+                                       {"params", longest.schedule_params()}}.dump();
+  EXPECT_LE(line.size(), proto::kMaxLineBytes);
+  EXPECT_TRUE(std::holds_alternative<proto::Request>(proto::parse_request(line)));
+  EXPECT_THROW(make_cycle("mu", 0.0, 0.25, 0.001, 1.5, 0), std::invalid_argument);  // 501 stages
 }
 
 }  // namespace

@@ -27,8 +27,10 @@ inline constexpr int kMaxClients = 64;
 /// request in progress and no subscription gets error -32011 and is closed.
 inline constexpr int kIdleTimeoutSeconds = 600;
 
-/// Exit status of rodctl when the server's reply is not a valid protocol message
-/// (EX_PROTOCOL from <sysexits.h>).
-inline constexpr int kExitProtocolError = 76;
+/// Most items of one `schedule add`. With names and string values of at most 32 bytes (the
+/// schema's bounds; the longest parameter name has 27), even that many items of the longest
+/// kind fit in one request line of kMaxLineBytes, so the schema and the line cap agree.
+inline constexpr std::size_t kMaxScheduleItems = 500;
+inline constexpr std::size_t kMaxScheduleNameBytes = 32;
 
 }  // namespace rods::proto

@@ -28,7 +28,7 @@ struct Notification {
 };
 
 /// The line is not a valid protocol message from a server: not JSON, not JSON-RPC 2.0, both or
-/// neither of result/error, an unknown notification... rodctl exits kExitProtocolError (76).
+/// neither of result/error, an unknown notification... rodctl exits 76 (server/exit_codes.hpp).
 struct MalformedResponse {
   std::string reason;  // for humans, e.g. "a reply must have exactly one of result or error"
 };
