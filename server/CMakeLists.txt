@@ -4,6 +4,7 @@ add_library(rods_server STATIC
   batch_command.cpp
   batch_runner.cpp
   data_dir.cpp
+  fresh_world.cpp
   schedule.cpp
   signals.cpp)
 add_library(rods::server ALIAS rods_server)

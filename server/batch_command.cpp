@@ -13,6 +13,7 @@
 #include "batch_runner.hpp"
 #include "data_dir.hpp"
 #include "exit_codes.hpp"
+#include "fresh_world.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/recorder.hpp"
 #include "rods/world.hpp"
@@ -217,15 +218,21 @@ int run(const BatchCommand& c, std::ostream& out) {
       if (c.threads > 0) set_param(params, "threads", ParamValue{c.threads});
       else if (run_toml && !c.config_path.empty()) params.threads = config.threads;
       validate(params);
+      world.emplace(fresh_world(params));
     } catch (const ParamError& err) {
       throw Fail{kExitConfig, std::string("config: ") + err.what()};
     }
     if (dir && !run_toml) dir->write_run_params(params, "resolved parameters of the run started in this directory");
-    world.emplace(params);
     spdlog::info("{} rods, seed {}, dt {}, {} thread(s); running to t = {}",
                  world->state().rods.size(), params.seed, params.dt, params.threads, c.until);
   } else {
     Checkpoint& ckpt = *start.checkpoint;
+    // A run never goes backwards: an --until before its time is a mistake in the command line.
+    if (c.until + 0.5 * ckpt.params.dt < ckpt.state.time) {
+      throw Fail{kExitUsage, fmt::format("--until {} lies before the run's current time t = {:.6g} ({}); "
+                                         "give a later --until to continue it, or another --data-dir "
+                                         "for a new run", c.until, ckpt.state.time, start.source)};
+    }
     if (start.info.build_id != RODS_BUILD_ID) {
       spdlog::warn("{} was written by build {}; this is {}: the continuation is bit-exact only with "
                    "the same build", start.source, start.info.build_id, RODS_BUILD_ID);

@@ -149,8 +149,8 @@ int run_batch_steps(World& world, BatchOptions options, std::ostream& result_out
     case End::kSignal: {
       const int signo = stop_signal();
       spdlog::info("{} at step {} t={:.6g}: writing a checkpoint, then exiting",
-                   signo == SIGINT ? "SIGINT" : "SIGTERM", s.step, s.time);
-      if (!final_checkpoint(signo == SIGINT ? "SIGINT" : "SIGTERM")) return kExitCantCreate;
+                   stop_signal_name(signo), s.step, s.time);
+      if (!final_checkpoint(stop_signal_name(signo))) return kExitCantCreate;
       close_record(options.recorder);
       spdlog::info("stopped at step {} t={:.6g} with {} rods after {}; state hash {}; resume with "
                    "--restart auto", s.step, s.time, s.rods.size(), format_duration(elapsed),

@@ -10,12 +10,16 @@
 #include <optional>
 
 #include "checkpoint_writer.hpp"
+#include "cli_numbers.hpp"
 #include "data_dir.hpp"
 #include "endpoint.hpp"
+#include "fresh_world.hpp"
 #include "exit_codes.hpp"
 #include "journal.hpp"
+#include "listener.hpp"
 #include "param_json.hpp"
 #include "request_handler.hpp"
+#include "sample_json.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/recorder.hpp"
 #include "rods/world.hpp"
@@ -136,8 +140,12 @@ Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
       spdlog::info("no checkpoint in {} yet: starting its run from t = 0 again", dir.path());
     }
     apply_threads(params, c, config);
+    try {
+      start.world.emplace(fresh_world(params));
+    } catch (const ParamError& err) {
+      throw Fail{kExitConfig, std::string("config: ") + err.what()};
+    }
     if (!run_toml) dir.write_run_params(params, "resolved parameters of the run started in this directory");
-    start.world.emplace(params);
     return start;
   }
 
@@ -176,6 +184,13 @@ Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
       throw Fail{kExitDataError, "checkpoint '" + start.source + "': " + err.what()};
     }
   }
+  if (auto it = ckpt->extensions.find(kDaemonSampleExtension); it != ckpt->extensions.end()) {
+    try {
+      start.daemon.sample = std::make_shared<const Observables>(sample_from_json(Json::parse(it->second)));
+    } catch (const std::exception& err) {  // only status is poorer for it until the next sample
+      spdlog::warn("{}: {}; status shows no sample until the first one", start.source, err.what());
+    }
+  }
   if (!run_toml) {
     dir.write_run_params(params, "parameters at the restart from " + start.source + " (step " +
                                      std::to_string(ckpt->state.step) + ")");
@@ -200,7 +215,6 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
                            "--at-time T` or `rodctl cycle`"};
   }
   if (d.port < 0 || d.port > 65535) throw Fail{kExitUsage, "--port must be in [0, 65535]"};
-  const bool auth = !is_loopback_address(d.bind);
   const Params config = load_config(c.config_path);
 
   std::unique_ptr<DataDir> dir;
@@ -209,6 +223,16 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   } catch (const DataDirError& err) {
     throw Fail{err.exit_code(), err.what()};
   }
+  // Listen before the run is set up: a start that cannot listen writes nothing into DIR.
+  asio::io_context io;
+  std::optional<asio::ip::tcp::acceptor> acceptor;
+  try {
+    acceptor.emplace(listen_on(io, d.bind, static_cast<unsigned short>(d.port)));
+  } catch (const std::exception& err) {
+    throw Fail{kExitUnavailable, "cannot listen on " + d.bind + ":" + std::to_string(d.port) + ": " +
+                                     err.what() + "; choose another --bind or --port (0 picks a free one)"};
+  }
+  const bool auth = !acceptor->local_endpoint().address().is_loopback();
   Start start;
   try {
     start = resolve_start(c, *dir, config);

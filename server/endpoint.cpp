@@ -6,8 +6,6 @@
 #include <sys/un.h>
 #include <unistd.h>
 
-#include <boost/asio/ip/address.hpp>
-
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -32,6 +30,11 @@ void write_atomically(const std::string& path, const std::string& text) {
 
 }  // namespace
 
+std::array<std::string, 2> endpoint_file_paths(const std::string& data_dir) {
+  // endpoint.json first: whoever waits for rodd.endpoint then finds both.
+  return {data_dir + "/endpoint.json", data_dir + "/rodd.endpoint"};
+}
+
 std::string write_endpoint_files(const std::string& data_dir, const Endpoint& e) {
   const proto::Json j = {{"host", e.host},
                          {"port", e.port},
@@ -40,17 +43,14 @@ std::string write_endpoint_files(const std::string& data_dir, const Endpoint& e)
                          {"build", RODS_BUILD_ID},
                          {"auth", e.auth}};
   const std::string text = j.dump() + "\n";
-  const std::string path = data_dir + "/rodd.endpoint";
-  // endpoint.json first: whoever waits for rodd.endpoint then finds both.
-  write_atomically(data_dir + "/endpoint.json", text);
-  write_atomically(path, text);
-  return path;
+  const auto paths = endpoint_file_paths(data_dir);
+  for (const std::string& path : paths) write_atomically(path, text);
+  return paths.back();
 }
 
 void remove_endpoint_files(const std::string& data_dir) {
   std::error_code ec;
-  std::filesystem::remove(data_dir + "/rodd.endpoint", ec);
-  std::filesystem::remove(data_dir + "/endpoint.json", ec);
+  for (const std::string& path : endpoint_file_paths(data_dir)) std::filesystem::remove(path, ec);
 }
 
 std::string create_token_file(const std::string& data_dir) {

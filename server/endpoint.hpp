@@ -8,6 +8,7 @@
 // removed when rodd exits.
 #pragma once
 
+#include <array>
 #include <string>
 
 namespace rods::server {
@@ -18,15 +19,14 @@ struct Endpoint {
   bool auth = false;
 };
 
+// DIR/endpoint.json and DIR/rodd.endpoint, in the order they are written.
+std::array<std::string, 2> endpoint_file_paths(const std::string& data_dir);
 // Writes both endpoint files; returns the path of rodd.endpoint. Throws std::runtime_error.
 std::string write_endpoint_files(const std::string& data_dir, const Endpoint& endpoint);
 void remove_endpoint_files(const std::string& data_dir);
 
 // A fresh token from /dev/urandom, written to DIR/token with mode 0600. Throws std::runtime_error.
 std::string create_token_file(const std::string& data_dir);
-
-// True for 127.0.0.0/8, ::1 and "localhost".
-bool is_loopback_address(const std::string& host);
 
 // sd_notify(3) without libsystemd: sends `state` (e.g. "READY=1") to $NOTIFY_SOCKET when set.
 // Returns false when there is no socket or the send failed (never fatal).

@@ -11,6 +11,7 @@
 #include "exit_codes.hpp"
 #include "param_json.hpp"
 #include "request_handler.hpp"
+#include "sample_json.hpp"
 #include "signals.hpp"
 
 namespace rods::server {
@@ -69,7 +70,8 @@ SimRunner::SimRunner(World world, RunnerOptions options, CheckpointWriter* write
       options_(std::move(options)),
       writer_(writer),
       journal_(journal),
-      pending_(std::move(restored.pending)) {
+      pending_(std::move(restored.pending)),
+      sample_(std::move(restored.sample)) {
   const WorldState& s = world_.state();
   const double dt = world_.params().dt;
   mode_ = (restored.paused || options_.start_paused) ? Mode::kPaused : Mode::kRunning;
@@ -251,7 +253,7 @@ void SimRunner::boundary() {
 }
 
 void SimRunner::stop_for_signal(int signo) {
-  const char* why = signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "stop request";
+  const char* why = stop_signal_name(signo);
   spdlog::info("{} at step {} t={:.6g}: writing a checkpoint, then exiting", why,
                world_.state().step, world_.state().time);
   exit_code_ = kExitOk;
@@ -630,6 +632,7 @@ Checkpoint SimRunner::make_checkpoint_now() {
     d.journal_entries = journal_->entries();
   }
   ckpt.extensions[kDaemonStateExtension] = d.encode();
+  if (sample_) ckpt.extensions[kDaemonSampleExtension] = sample_to_json(*sample_).dump();
   if (journal_ != nullptr) ckpt.extensions[kDaemonJournalExtension] = journal_->text();
   if (extensions_) {
     try {

@@ -48,6 +48,9 @@ struct DaemonState {
   std::optional<double> target_time;  // an advance/run_until in progress: pause there
   std::uint64_t journal_bytes = 0;    // the journal up to this point belongs to the state
   std::int64_t journal_entries = 0;
+  // The latest observables sample; not in encode(): it travels as its own extension
+  // (sample_json.hpp), so status right after a restart shows it.
+  std::shared_ptr<const Observables> sample;
 
   std::string encode() const;
   // Throws std::invalid_argument when the text is damaged.

@@ -59,23 +59,33 @@ struct Result {
   std::string out, err;
 };
 
+// Runs `argv` to its end, waiting at most `limit` (then kills it: code -1).
+inline Result run_to_end(const std::vector<std::string>& argv, const std::string& log_prefix,
+                         std::chrono::milliseconds limit) {
+  Process p = spawn(argv, log_prefix);
+  Result r;
+  const auto code = p.wait(limit);
+  if (!code) p.kill_and_reap();
+  r.code = code.value_or(-1);
+  r.out = p.out();
+  r.err = p.err();
+  return r;
+}
+
 // Runs rodctl with `args` (the endpoint file first) and waits at most `limit`.
 inline Result rodctl(const std::vector<std::string>& args, const std::string& log_prefix,
                      std::chrono::milliseconds limit = 60000ms) {
   std::vector<std::string> argv{RODCTL_PATH};
   argv.insert(argv.end(), args.begin(), args.end());
-  Process p = spawn(argv, log_prefix);
-  Result r;
-  const auto code = p.wait(limit);
-  if (!code) {
-    p.kill_and_reap();
-    r.code = -1;
-  } else {
-    r.code = *code;
-  }
-  r.out = p.out();
-  r.err = p.err();
-  return r;
+  return run_to_end(argv, log_prefix, limit);
+}
+
+// Runs rodd with `args` to its end (batch runs, start-up failures), waiting at most `limit`.
+inline Result rodd_to_end(const std::vector<std::string>& args, const std::string& log_prefix,
+                          std::chrono::milliseconds limit = 60000ms) {
+  std::vector<std::string> argv{RODD_PATH};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_to_end(argv, log_prefix, limit);
 }
 
 // rodd as a child process, with its endpoint file read.
