@@ -6,3 +6,4 @@ target_link_libraries(rods_client PUBLIC rods::proto PRIVATE rods::build_flags)
 
 add_executable(rodctl rodctl_main.cpp)
 target_link_libraries(rodctl PRIVATE rods::client rods::build_flags CLI11::CLI11)
+target_compile_definitions(rodctl PRIVATE RODS_BUILD_ID="${RODS_BUILD_ID}")  # --version, hello

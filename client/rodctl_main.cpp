@@ -16,8 +16,10 @@
 #include <string>
 #include <thread>
 
+#include "../server/cli_numbers.hpp"
 #include "cycle.hpp"
 #include "rods/proto/error.hpp"
+#include "rods/proto/suggest.hpp"
 #include "rods/proto/limits.hpp"
 #include "rpc_client.hpp"
 
@@ -52,21 +54,34 @@ std::string num(const Json& v, int precision = 6) {
 
 std::string at(const Json& r) { return "step " + num(r.at("step"), 12) + " t=" + num(r.at("time"), 10); }
 
-// A value from the command line: true/false, an integer, a number, else a string.
+// A value from the command line: true/false, a decimal integer, a decimal number, else a string
+// (an enum choice; the server refuses a string for a number with the parameter's range).
 Json parse_value(const std::string& text) {
   if (text == "true") return true;
   if (text == "false") return false;
-  char* end = nullptr;
-  errno = 0;
-  const long long i = std::strtoll(text.c_str(), &end, 10);
-  if (!text.empty() && *end == '\0' && errno == 0) return i;
-  errno = 0;
-  const double d = std::strtod(text.c_str(), &end);
-  if (!text.empty() && *end == '\0' && errno == 0) {
-    if (!std::isfinite(d)) throw ClientError(kExitUsage, "value '" + text + "' is not a finite number");
-    return d;
-  }
+  if (const auto i = rods::cli::parse_decimal_integer(text)) return *i;
+  if (const auto d = rods::cli::parse_decimal(text)) return *d;
   return text;
+}
+
+// Refusals of a parameter name or value end rodctl with 78, as rodd ends on a bad config.
+bool refuses_a_parameter(const rods::proto::RpcError& error) {
+  using rods::proto::ErrorCode;
+  using rods::proto::to_int;
+  if (error.code == to_int(ErrorCode::kUnknownParameter) || error.code == to_int(ErrorCode::kNotSettable)) {
+    return true;
+  }
+  const bool about_a_value = error.data.is_object() && error.data.contains("field") &&
+                             error.data.at("field").is_string() &&
+                             error.data.at("field").get<std::string>().ends_with("value");
+  return error.code == to_int(ErrorCode::kOutOfRange) && about_a_value;
+}
+
+// The subcommand nearest a mistyped one, as a hint.
+std::string nearest_subcommand(const CLI::App& app, const std::string& word) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  return rods::proto::detail::did_you_mean(word, names);
 }
 
 class Client {
@@ -99,7 +114,7 @@ class Client {
       }
       call("auth", {{"token", token}});
     }
-    call("hello", {{"protocol_version", rods::proto::kProtocolVersion}, {"client", "rodctl 0.1.0"}});
+    call("hello", {{"protocol_version", rods::proto::kProtocolVersion}, {"client", std::string("rodctl ") + RODS_BUILD_ID}});
   }
 
   // The result of a request; an error reply ends rodctl with status 1.
@@ -112,7 +127,7 @@ class Client {
         std::cout << Json{{"error", e}}.dump() << std::endl;
       }
       const rods::proto::ErrorInfo* info = rods::proto::find_error(r.error->code);
-      throw ClientError(kExitErrorReply, "rodd refused " + method + " (" + std::to_string(r.error->code) +
+      throw ClientError(refuses_a_parameter(*r.error) ? kExitConfig : kExitErrorReply, "rodd refused " + method + " (" + std::to_string(r.error->code) +
                                              (info ? " " + std::string(info->name) : std::string()) +
                                              "): " + r.error->message);
     }
@@ -393,7 +408,9 @@ int cycle(Client& c, const std::string& name, double from, double to, double ste
 
 int main(int argc, char** argv) {
   CLI::App app{"rodctl: steer a running rodd (status, set, advance, cycle, ...)"};
-  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("rodctl ") + RODS_BUILD_ID + " (protocol " +
+                                        std::to_string(rods::proto::kProtocolVersion) + ")");
+  app.require_subcommand(0, 1);  // none is refused below, with the nearest name to a typo
   app.fallthrough();  // global options also after the subcommand: rodctl status --json
   Options o;
   app.add_option("--endpoint-file", o.endpoint_file,
@@ -406,7 +423,7 @@ int main(int argc, char** argv) {
   auto* timeout = app.add_option("--timeout", o.timeout_s,
                                  "seconds to wait for a reply (default 30; advance, run-until and "
                                  "cycle --wait wait without limit unless given)")
-                      ->check(CLI::PositiveNumber);
+                      ->check(rods::cli::positive_decimal());
 
   auto* status = app.add_subcommand("status", "the state of the run and its headline observables");
   std::string get_name;
@@ -418,18 +435,21 @@ int main(int argc, char** argv) {
   auto* set = app.add_subcommand("set", "change a run-time parameter now or at an exact time/step");
   set->add_option("name", set_name, "parameter, e.g. mu")->required();
   set->add_option("value", set_value, "new value")->required();
-  auto* at_time = set->add_option("--at-time", set_at_time, "apply at the step boundary nearest this time");
-  set->add_option("--at-step", set_at_step, "apply after this many completed steps")->excludes(at_time);
+  auto* at_time = set->add_option("--at-time", set_at_time, "apply at the step boundary nearest this time")
+                      ->check(rods::cli::non_negative_decimal());
+  set->add_option("--at-step", set_at_step, "apply after this many completed steps")
+      ->transform(rods::cli::non_negative_decimal_integer())
+      ->excludes(at_time);
   auto* pause = app.add_subcommand("pause", "pause at the next step boundary");
   auto* resume = app.add_subcommand("resume", "let a paused run go on");
   double advance_dt = 0;
   bool no_wait = false;
   auto* advance = app.add_subcommand("advance", "run DT time units, then pause");
-  advance->add_option("dt", advance_dt, "simulated time to run")->required()->check(CLI::PositiveNumber);
+  advance->add_option("dt", advance_dt, "simulated time to run")->required()->check(rods::cli::positive_decimal());
   advance->add_flag("--no-wait", no_wait, "return at once instead of when paused at the target");
   double until = 0;
   auto* run_until = app.add_subcommand("run-until", "run until time T, then pause");
-  run_until->add_option("time", until, "simulation time to stop at")->required();
+  run_until->add_option("time", until, "simulation time to stop at")->required()->check(rods::cli::non_negative_decimal());
   run_until->add_flag("--no-wait", no_wait, "return at once");
   auto* checkpoint = app.add_subcommand("checkpoint", "write a checkpoint now");
   std::string what = "all";
@@ -443,20 +463,25 @@ int main(int argc, char** argv) {
   long watch_count = 0;
   std::vector<std::string> watch_observables;
   auto* watch_cmd = app.add_subcommand("watch", "a line per observables update until interrupted");
-  watch_cmd->add_option("--interval", watch_interval, "simulated time between lines")->check(CLI::PositiveNumber);
+  watch_cmd->add_option("--interval", watch_interval, "simulated time between lines")->check(rods::cli::positive_decimal());
   watch_cmd->add_option("--observables", watch_observables, "n_rods mu Q sigma n_columns state_hash state rod_steps_per_s");
-  watch_cmd->add_option("--count", watch_count, "stop after this many lines");
+  watch_cmd->add_option("--count", watch_count, "stop after this many lines")
+      ->transform(rods::cli::non_negative_decimal_integer());
   std::string cycle_param = "mu";
   double c_from = 0, c_to = 0, c_step = 0, c_hold = 0;
   std::optional<double> c_start;
   bool c_wait = false;
   auto* cycle_cmd = app.add_subcommand("cycle", "submit an up-and-down hysteresis cycle as one exact schedule");
   cycle_cmd->add_option("--param", cycle_param, "the parameter to cycle")->capture_default_str();
-  cycle_cmd->add_option("--from", c_from, "first (and last) value")->required();
-  cycle_cmd->add_option("--to", c_to, "turning value (held once)")->required();
-  cycle_cmd->add_option("--step", c_step, "change per stage")->required();
-  cycle_cmd->add_option("--hold", c_hold, "simulated time per stage")->required();
-  cycle_cmd->add_option("--start", c_start, "time of the first stage (default: now)");
+  cycle_cmd->add_option("--from", c_from, "first (and last) value")->required()->check(rods::cli::finite_decimal());
+  cycle_cmd->add_option("--to", c_to, "turning value (held once)")->required()->check(rods::cli::finite_decimal());
+  cycle_cmd->add_option("--step", c_step, "change per stage")->required()->check(rods::cli::positive_decimal());
+  cycle_cmd->add_option("--hold", c_hold, "simulated time per stage")->required()->check(rods::cli::positive_decimal());
+  cycle_cmd->add_option("--start", c_start,
+                        "time of the first stage (default: a paused run's current time; for a "
+                        "running run, about 2 s of wall time ahead at the measured rate, rounded "
+                        "up to a multiple of 1000 dt)")
+      ->check(rods::cli::non_negative_decimal());
   cycle_cmd->add_flag("--wait", c_wait, "follow the cycle: stage k/N, value, ETA");
   bool no_checkpoint = false;
   auto* shutdown = app.add_subcommand("shutdown", "checkpoint and stop rodd");
@@ -464,9 +489,24 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& err) {
+    // `rodctl stauts`: an unknown word where the command should be.
+    const std::vector<std::string> extras = app.remaining();
+    if (app.get_subcommands().empty() && !extras.empty()) {
+      std::cerr << "rodctl: unknown command '" << extras.front() << "'"
+                << nearest_subcommand(app, extras.front()) << "; rodctl --help lists the commands" << std::endl;
+      return kExitUsage;
+    }
+    return app.exit(err) == 0 ? kExitOk : kExitUsage;
   } catch (const CLI::ParseError& err) {
     const int code = app.exit(err);
     return code == 0 ? kExitOk : kExitUsage;
+  }
+  if (app.get_subcommands().empty()) {
+    std::cerr << "rodctl: a command is required (status, get, set, pause, resume, advance, "
+                 "run-until, checkpoint, query, schedule, watch, cycle, shutdown); rodctl --help "
+                 "explains them" << std::endl;
+    return kExitUsage;
   }
   o.timeout_given = timeout->count() > 0;
   std::signal(SIGINT, on_interrupt);

@@ -8,7 +8,8 @@ add_library(rods_engine
   src/observables.cpp
   src/world.cpp
   src/checkpoint.cpp
-  src/checkpoint_store.cpp)
+  src/checkpoint_store.cpp
+  src/nearest_name.cpp)
 add_library(rods::engine ALIAS rods_engine)
 target_include_directories(rods_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

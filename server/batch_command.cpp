@@ -181,6 +181,8 @@ int run(const BatchCommand& c, std::ostream& out) {
   Schedule schedule;
   try {
     schedule = make_schedule(c.set);
+  } catch (const ParamError& err) {
+    throw Fail{kExitConfig, err.what()};
   } catch (const std::invalid_argument& err) {
     throw Fail{kExitUsage, err.what()};
   }

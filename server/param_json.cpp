@@ -1,9 +1,10 @@
 #include "param_json.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include "rods/nearest_name.hpp"
 
 namespace rods::server {
 
@@ -80,38 +81,11 @@ Json describe_param(const ParamSpec& spec, const Params& params) {
   return d;
 }
 
-namespace {
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-}  // namespace
-
 std::string did_you_mean_param(std::string_view name) {
-  if (name.size() > 64) return "";
-  const std::size_t budget = std::max<std::size_t>(1, name.size() / 3);
-  std::string best;
-  std::size_t best_distance = budget + 1;
-  for (const ParamSpec& spec : param_specs()) {
-    const std::size_t d = edit_distance(name, spec.name);
-    if (d < best_distance) {
-      best_distance = d;
-      best = std::string(spec.name);
-    }
-  }
-  return best.empty() ? "" : " (did you mean \"" + best + "\"?)";
+  std::vector<std::string_view> names;
+  for (const ParamSpec& spec : param_specs()) names.push_back(spec.name);
+  const auto best = nearest_name(name, names);
+  return best ? " (did you mean \"" + *best + "\"?)" : "";
 }
 
 }  // namespace rods::server

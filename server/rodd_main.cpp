@@ -9,9 +9,11 @@
 #include <iostream>
 
 #include "batch_command.hpp"
+#include "cli_numbers.hpp"
 #include "daemon_command.hpp"
 #include "exit_codes.hpp"
 #include "rods/params.hpp"
+#include "rods/proto/limits.hpp"
 
 int main(int argc, char** argv) {
   using namespace rods::server;
@@ -22,9 +24,11 @@ int main(int argc, char** argv) {
   bool print_config = false;
   std::string inspect_path;
   std::string max_walltime, walltime_margin;
+  app.set_version_flag("--version", std::string("rodd ") + RODS_BUILD_ID + " (protocol " +
+                                        std::to_string(rods::proto::kProtocolVersion) + ")");
   app.add_flag("--batch", batch, "run to --until without serving the protocol, then exit");
-  app.add_option("--until", batch_command.until, "simulation time to reach in batch mode")
-      ->check(CLI::NonNegativeNumber);
+  auto* until = app.add_option("--until", batch_command.until, "simulation time to reach in batch mode")
+                    ->check(rods::cli::non_negative_decimal());
   app.add_option("--config", batch_command.config_path, "TOML file of parameters (defaults built in)");
   app.add_option("--threads", batch_command.threads,
                  "threads of the force loop (overrides the config and the checkpoint; results "
@@ -34,7 +38,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_option("--progress-every", batch_command.progress_every_s,
                  "wall seconds between progress lines")
-      ->check(CLI::PositiveNumber);
+      ->check(rods::cli::positive_decimal());
   app.add_flag("--print-config", print_config, "print the resolved parameters as TOML and exit");
   app.add_option("--data-dir", batch_command.data_dir,
                  "directory of the run: run.toml, checkpoints/, the HDF5 record run-<k>.h5 "
@@ -43,7 +47,7 @@ int main(int argc, char** argv) {
                  "simulation time between checkpoints in --data-dir (0: only at the end and on "
                  "signals)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(rods::cli::non_negative_decimal());
   app.add_option("--keep-checkpoints", batch_command.keep_checkpoints,
                  "how many of the newest checkpoints to keep")
       ->capture_default_str()
@@ -63,7 +67,7 @@ int main(int argc, char** argv) {
                  "wall seconds between writes of the HDF5 record at most (live readers lag by "
                  "about this; every checkpoint also writes it)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(rods::cli::non_negative_decimal());
   app.add_option("--inspect-checkpoint", inspect_path,
                  "check a checkpoint file, print what it holds and exit (0, 65 damaged, 66 missing)");
   DaemonOptions daemon_options;
@@ -72,6 +76,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     if (!max_walltime.empty()) batch_command.max_walltime_s = parse_duration(max_walltime);
     if (!walltime_margin.empty()) batch_command.walltime_margin_s = parse_duration(walltime_margin);
+    if (batch && daemon_options.replay.empty() && until->count() == 0 && inspect_path.empty() && !print_config) {
+      throw std::invalid_argument("--batch needs --until T, the simulation time to run to (e.g. --until 100)");
+    }
   } catch (const CLI::ParseError& err) {
     const int code = app.exit(err);
     return code == 0 ? kExitOk : kExitUsage;

@@ -3,11 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+
+#include "decimal_number.hpp"
 
 namespace rods::server {
 namespace {
@@ -15,16 +15,9 @@ namespace {
 ParamValue parse_value(const std::string& text) {
   if (text == "true") return true;
   if (text == "false") return false;
-  if (!text.empty()) {
-    char* end = nullptr;
-    errno = 0;
-    const long long i = std::strtoll(text.c_str(), &end, 10);
-    if (errno == 0 && *end == '\0') return static_cast<std::int64_t>(i);
-    errno = 0;
-    const double d = std::strtod(text.c_str(), &end);
-    if (errno == 0 && *end == '\0') return d;
-  }
-  return text;  // an enum choice, e.g. mass_model=volume
+  if (const auto i = cli::parse_decimal_integer(text)) return *i;
+  if (const auto d = cli::parse_decimal(text)) return *d;
+  return text;  // an enum choice, e.g. mass_model=volume (a wrong type is refused by the table)
 }
 
 }  // namespace
@@ -50,13 +43,19 @@ ScheduledChange parse_change(std::string_view text) {
   if (colon == std::string::npos || eq == std::string::npos) throw bad("missing ':' or '='");
   ScheduledChange c;
   const std::string time_text = s.substr(0, colon);
-  char* end = nullptr;
-  c.time = std::strtod(time_text.c_str(), &end);
-  if (time_text.empty() || *end != '\0' || !std::isfinite(c.time) || c.time < 0) {
+  const auto time = cli::parse_decimal(time_text);
+  c.time = time.value_or(-1.0);
+  if (!time || c.time < 0) {
     throw bad("time '" + time_text + "' is not a non-negative number");
   }
   c.name = s.substr(colon + 1, eq - colon - 1);
-  if (find_param_spec(c.name) == nullptr) throw bad("unknown parameter '" + c.name + "'");
+  if (find_param_spec(c.name) == nullptr) {
+    try {
+      get_param(Params{}, c.name);  // the table's message: the nearest name and all known ones
+    } catch (const ParamError& err) {
+      throw ParamError(err.key(), err.value(), err.allowed(), "--set '" + s + "': " + err.what());
+    }
+  }
   c.value = parse_value(s.substr(eq + 1));
   c.text = s;
   return c;

@@ -32,7 +32,8 @@ struct Schedule {
 
 inline constexpr const char* kScheduleExtension = "batch.schedule";
 
-// Parses "T:name=value". Throws std::invalid_argument with a message naming the text.
+// Parses "T:name=value". Throws std::invalid_argument with a message naming the text when it is
+// malformed (a usage error), ParamError when the name is not a parameter (a config error).
 ScheduledChange parse_change(std::string_view text);
 // Parses the texts and orders the changes by time (stably).
 Schedule make_schedule(const std::vector<std::string>& texts);

@@ -3,9 +3,12 @@
 // the documentation are all driven.
 #include "rods/params.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <numbers>
+
+#include "rods/nearest_name.hpp"
 
 namespace rods {
 namespace {
@@ -65,19 +68,25 @@ const Entry& entry_or_throw(std::string_view name) {
     if (e.spec.name == name) return e;
   }
   std::string known;
+  std::vector<std::string_view> names;
   for (const Entry& e : entries()) {
     if (!known.empty()) known += ", ";
     known += e.spec.name;
+    names.push_back(e.spec.name);
   }
+  const auto nearest = nearest_name(name, names);
   throw ParamError(std::string(name), "", known,
-                   "unknown parameter '" + std::string(name) + "'; known parameters: " + known);
+                   "unknown parameter '" + std::string(name) + "'" +
+                       (nearest ? " (did you mean '" + *nearest + "'?)" : "") + "; known parameters: " + known);
 }
 
+// The shortest text that reads back as the same double (0.1, not 0.10000000000000001): plain
+// digits while they stay short (100000, 0.0002), else with an exponent (1e+12, 9.2e+18).
 std::string number_text(double x) {
-  std::ostringstream out;
-  out.precision(17);
-  out << x;
-  return out.str();
+  char text[400];
+  std::to_chars_result r = std::to_chars(text, text + sizeof text, x, std::chars_format::fixed);
+  if (r.ec != std::errc() || r.ptr - text > 12) r = std::to_chars(text, text + sizeof text, x);
+  return r.ec == std::errc() ? std::string(text, r.ptr) : "?";
 }
 
 const char* type_name(ParamType type) {

@@ -1,4 +1,5 @@
-// "Did you mean ...?" for misspelt method, param and enum names (internal).
+// "Did you mean ...?" for misspelt method, param and enum names (the codec's, and rodctl's for
+// its subcommands).
 #pragma once
 
 #include <optional>

@@ -1,0 +1,171 @@
+// The command lines of rodd and rodctl as a newcomer meets them (issue 14): usage mistakes end
+// with 64 and say what to type, parameter mistakes with 78 wherever they are made, typos get
+// the nearest name, numbers are decimal and printed short, and both tell their build.
+#include <gtest/gtest.h>
+
+#include "e2e_support.hpp"
+
+namespace rods::e2e {
+namespace {
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Item 12: no --until is a usage error, not a run to t = 0.
+TEST(CommandLine, BatchWithoutUntilIsAUsageError) {
+  TempDir dir;
+  const Result r = rodd_to_end({"--batch", "--config", small_config(dir)}, dir / "batch");
+  EXPECT_EQ(r.code, 64) << r.err;
+  EXPECT_TRUE(contains(r.err, "--batch needs --until")) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;  // no state_hash line
+}
+
+// Item 13: a restart never takes a run backwards; the message says where the run is.
+TEST(CommandLine, BatchUntilBeforeTheRunsTimeIsRefused) {
+  TempDir dir;
+  const std::string data = dir / "run";
+  const std::vector<std::string> base{"--batch", "--config", small_config(dir), "--data-dir", data,
+                                      "--restart", "auto", "--progress-every", "60"};
+  auto with_until = [&](const std::string& until) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), {"--until", until});
+    return a;
+  };
+  ASSERT_EQ(rodd_to_end(with_until("1"), dir / "first").code, 0);
+  const auto segments_before = std::distance(std::filesystem::directory_iterator(data), {});
+  const Result back = rodd_to_end(with_until("0.5"), dir / "back");
+  EXPECT_EQ(back.code, 64) << back.err;
+  EXPECT_TRUE(contains(back.err, "--until 0.5 lies before the run's current time t = 1")) << back.err;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(data), {}), segments_before)
+      << "the refused start wrote into the data directory";
+  const Result same = rodd_to_end(with_until("1"), dir / "same");  // a job script's rerun: fine
+  EXPECT_EQ(same.code, 0) << same.err;
+}
+
+// Item 14: a bound is printed as people write it, not as 309 digits.
+TEST(CommandLine, BoundsArePrintedShort) {
+  TempDir dir;
+  const Result r = rodd_to_end({"--batch", "--until", "-1"}, dir / "neg");
+  EXPECT_EQ(r.code, 64);
+  EXPECT_TRUE(contains(r.err, "--until: -1 is out of range: must be >= 0")) << r.err;
+  EXPECT_LT(r.err.size(), 200u) << r.err;
+  const Result hex = rodd_to_end({"--batch", "--until", "0x10"}, dir / "hex");
+  EXPECT_EQ(hex.code, 64);
+  EXPECT_TRUE(contains(hex.err, "'0x10' is not a decimal number")) << hex.err;
+}
+
+// Item 15: the config rodd prints holds the numbers as typed.
+TEST(CommandLine, PrintConfigWritesTheShortestNumbers) {
+  TempDir dir;
+  const Result r = rodd_to_end({"--print-config"}, dir / "print");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "\nmu = 0.1\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "\ndt = 0.0002\n")) << r.out;
+  EXPECT_FALSE(contains(r.out, "0000000000")) << r.out;
+  // What it prints reads back as the same parameters.
+  write_text(dir / "printed.toml", r.out);
+  const Result again = rodd_to_end({"--print-config", "--config", dir / "printed.toml"}, dir / "again");
+  EXPECT_EQ(again.out, r.out);
+}
+
+// Item 4: a config is a small regular file; a directory is not "all defaults".
+TEST(CommandLine, AConfigMustBeASmallRegularFile) {
+  TempDir dir;
+  for (const std::string& config : {dir.path(), std::string("/dev/zero")}) {
+    const Result r = rodd_to_end({"--batch", "--until", "1", "--config", config}, dir / "cfg", 20000ms);
+    EXPECT_EQ(r.code, 78) << config << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "is not a regular file")) << r.err;
+    const Result daemon = rodd_to_end({"--data-dir", dir / "d", "--config", config}, dir / "cfgd", 20000ms);
+    EXPECT_EQ(daemon.code, 78) << config << ": " << daemon.err;
+  }
+}
+
+// Item 9: more rods than the channel holds is the config's fault (78), whether the table's
+// bound sees it or the placement finds out; a daemon then leaves no run behind.
+TEST(CommandLine, AColonyThatCannotFitIsAConfigError) {
+  TempDir dir;
+  write_text(dir / "huge.toml", "Lx = 10.0\nLz = 10.0\nN0 = 1000000\n");
+  const Result huge = rodd_to_end({"--batch", "--until", "1", "--config", dir / "huge.toml"}, dir / "huge");
+  EXPECT_EQ(huge.code, 78) << huge.err;
+  EXPECT_TRUE(contains(huge.err, "parameter 'N0' = 1000000 rods cannot fit")) << huge.err;
+  EXPECT_TRUE(contains(huge.err, "at most 34 could")) << huge.err;
+  write_text(dir / "tight.toml", "Lx = 20.0\nLz = 20.0\nN0 = 60\n");
+  const Result tight = rodd_to_end({"--batch", "--until", "1", "--config", dir / "tight.toml"}, dir / "tight");
+  EXPECT_EQ(tight.code, 78) << tight.err;
+  EXPECT_TRUE(contains(tight.err, "parameter 'N0' = 60: cannot place 60 non-overlapping rods")) << tight.err;
+  const Result daemon = rodd_to_end({"--data-dir", dir / "d", "--port", "0", "--config", dir / "tight.toml"}, dir / "d");
+  EXPECT_EQ(daemon.code, 78) << daemon.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "d/run.toml")) << "a failed start left a run behind";
+}
+
+// Items 16 and 17: an unknown parameter is 78 in a config, in --set and from rodctl set, and
+// each says which name was meant; rodctl names the command it guesses.
+TEST(CommandLine, UnknownNamesAreConfigErrorsWithTheNearestName) {
+  TempDir dir;
+  write_text(dir / "typo.toml", "ell_0 = 3\n");
+  const Result config = rodd_to_end({"--batch", "--until", "1", "--config", dir / "typo.toml"}, dir / "typo");
+  EXPECT_EQ(config.code, 78) << config.err;
+  EXPECT_TRUE(contains(config.err, "unknown parameter 'ell_0' (did you mean 'ell0'?)")) << config.err;
+  const Result set = rodd_to_end({"--batch", "--until", "1", "--config", small_config(dir), "--set", "0.5:ell_0=3"}, dir / "set");
+  EXPECT_EQ(set.code, 78) << set.err;
+  EXPECT_TRUE(contains(set.err, "(did you mean 'ell0'?)")) << set.err;
+  EXPECT_EQ(rodd_to_end({"--batch", "--until", "1", "--set", "0.5-mu=3"}, dir / "malformed").code, 64);
+
+  const Result command = rodctl({"stauts"}, dir / "stauts");
+  EXPECT_EQ(command.code, 64);
+  EXPECT_TRUE(contains(command.err, "unknown command 'stauts' (did you mean \"status\"?)")) << command.err;
+  EXPECT_EQ(rodctl({}, dir / "none").code, 64);
+
+  Rodd rodd(dir, dir / "run", {"--config", small_config(dir), "--paused"});
+  ASSERT_TRUE(rodd.started()) << rodd.log();
+  const std::string endpoint = rodd.endpoint_file();
+  const Result unknown = rodctl({"--endpoint-file", endpoint, "set", "ell_0", "3"}, dir / "ctl-unknown");
+  EXPECT_EQ(unknown.code, 78) << unknown.err;
+  EXPECT_TRUE(contains(unknown.err, "did you mean \"ell0\"")) << unknown.err;
+  EXPECT_EQ(rodctl({"--endpoint-file", endpoint, "set", "mu", "-1"}, dir / "ctl-range").code, 78);
+  EXPECT_EQ(rodctl({"--endpoint-file", endpoint, "set", "Lx", "30"}, dir / "ctl-fixed").code, 78);
+  EXPECT_EQ(rodctl({"--endpoint-file", endpoint, "run-until", "0"}, dir / "ctl-past").code, 1);  // not a parameter
+  EXPECT_EQ(rodctl({"--endpoint-file", endpoint, "shutdown"}, dir / "down").code, 0);
+  EXPECT_EQ(rodd.wait(20000ms).value_or(-1), 0);
+}
+
+// Item 18: both tell their build.
+TEST(CommandLine, VersionPrintsTheBuild) {
+  TempDir dir;
+  for (const char* tool : {RODD_PATH, RODCTL_PATH}) {
+    const Result r = run_to_end({tool, "--version"}, dir / "version", 10000ms);
+    EXPECT_EQ(r.code, 0) << tool << ": " << r.err;
+    EXPECT_TRUE(contains(r.out, RODS_BUILD_ID)) << r.out;
+  }
+}
+
+// Item 19: rodctl sends what was typed: "0x10" is not 16 and "nan" is not a time.
+TEST(CommandLine, RodctlTakesDecimalNumbersOnly) {
+  TempDir dir;
+  Rodd rodd(dir, dir / "run", {"--config", small_config(dir), "--paused"});
+  ASSERT_TRUE(rodd.started()) << rodd.log();
+  const std::string endpoint = rodd.endpoint_file();
+  const Result hex = rodctl({"--endpoint-file", endpoint, "set", "mu", "0x10"}, dir / "hex");
+  EXPECT_EQ(hex.code, 78) << hex.err;  // sent as the string "0x10": not a number for mu
+  for (const char* time : {"nan", "inf", "0x10"}) {
+    const Result r = rodctl({"--endpoint-file", endpoint, "set", "mu", "0.2", "--at-time", time}, dir / "time");
+    EXPECT_EQ(r.code, 64) << time << ": " << r.err;
+  }
+  EXPECT_EQ(rodctl({"--endpoint-file", endpoint, "set", "mu", "0.2", "--at-step", "010"}, dir / "octal").code, 0);
+  const Json status = Json::parse(rodctl({"--endpoint-file", endpoint, "--json", "schedule"}, dir / "list").out);
+  ASSERT_EQ(status.at("pending").size(), 1u);
+  EXPECT_EQ(status.at("pending")[0].at("at_step"), 10);  // decimal 10, not octal 8
+  EXPECT_EQ(rodctl({"--endpoint-file", endpoint, "set", "mu", "1e-1"}, dir / "exp").code, 0);
+  const Json mu = Json::parse(rodctl({"--endpoint-file", endpoint, "--json", "get", "mu"}, dir / "mu").out);
+  EXPECT_EQ(mu.at("parameters").at("mu").at("value"), 0.1);
+}
+
+// Item 24: cycle --help says when a cycle without --start begins.
+TEST(CommandLine, CycleHelpSaysWhenItStarts) {
+  TempDir dir;
+  const Result r = rodctl({"cycle", "--help"}, dir / "help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.out, "about 2 s of wall time ahead")) << r.out;
+}
+
+}  // namespace
+}  // namespace rods::e2e
