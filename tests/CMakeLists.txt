@@ -18,8 +18,17 @@ function(rods_add_gtest)
     add_test(NAME ${T_NAME} COMMAND ${T_NAME})
     set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
   else()
-    gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
-      DISCOVERY_TIMEOUT 60)
+    # PROPERTIES is one flat key/value list that GoogleTest's scripts split more than once, so a
+    # list value such as "unit;server" cannot pass through it (only "unit" arrived). The labels
+    # are set by an include file of our own, run by ctest after the discovered tests were added
+    # (they are in ${T_NAME}_TESTS then).
+    gtest_discover_tests(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
+    set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_labels.cmake")
+    file(WRITE "${labels_script}"
+      "if(${T_NAME}_TESTS)\n"
+      "  set_tests_properties(\${${T_NAME}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
   endif()
 endfunction()
 
@@ -30,6 +39,13 @@ foreach(area ${RODS_TEST_AREAS})
     add_subdirectory(${area})
   endif()
 endforeach()
+# Every label of a suite reaches its tests: `ctest -L server` must list the handler's unit tests,
+# labelled "unit;server" (issue 14 item 32: only the first label used to arrive).
+add_test(NAME ctest_labels_reach_every_test
+  COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${CMAKE_BINARY_DIR} -N -L "^server$" -R "^RequestHandler\\.")
+set_tests_properties(ctest_labels_reach_every_test PROPERTIES LABELS unit TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "Total Tests: [1-9]")
+
 if(EXISTS ${CMAKE_SOURCE_DIR}/analysis/tests)
   add_test(NAME analysis_python
     COMMAND /usr/bin/python3 -m unittest discover -s analysis/tests -t analysis
