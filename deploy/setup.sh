@@ -10,6 +10,9 @@ packages=(
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py python3-vtk9
   netcat-openbsd procps
   slurmctld slurmd slurm-client
+  clang              # the libFuzzer build of server/fuzz (server/DAEMON.md "Fuzzing")
+  systemd            # systemd-analyze verify of deploy/rodd.service (ctest deploy_systemd_unit)
+  ffmpeg             # the movie recipe of engine/RECORDING.md (frames -> movie.mp4)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -46,6 +46,10 @@ add_test(NAME ctest_labels_reach_every_test
 set_tests_properties(ctest_labels_reach_every_test PROPERTIES LABELS unit TIMEOUT 60
   PASS_REGULAR_EXPRESSION "Total Tests: [1-9]")
 
+# deploy/setup.sh installs what the tests and the documented recipes need (clang, systemd, ffmpeg).
+add_test(NAME deploy_setup_packages COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/setup_packages_test.py)
+set_tests_properties(deploy_setup_packages PROPERTIES LABELS unit TIMEOUT 60)
+
 if(EXISTS ${CMAKE_SOURCE_DIR}/analysis/tests)
   add_test(NAME analysis_python
     COMMAND /usr/bin/python3 -m unittest discover -s analysis/tests -t analysis
