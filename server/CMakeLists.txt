@@ -5,6 +5,7 @@ add_library(rods_server STATIC
   batch_runner.cpp
   data_dir.cpp
   fresh_world.cpp
+  record_segment.cpp
   schedule.cpp
   signals.cpp)
 add_library(rods::server ALIAS rods_server)

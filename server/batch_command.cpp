@@ -14,6 +14,7 @@
 #include "data_dir.hpp"
 #include "exit_codes.hpp"
 #include "fresh_world.hpp"
+#include "record_segment.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/recorder.hpp"
 #include "rods/world.hpp"
@@ -140,10 +141,6 @@ Start resolve_start(const BatchCommand& c, DataDir* dir) {
 // A new segment of the run's HDF5 record, taking up the cadences where the checkpoint left them.
 std::unique_ptr<Recorder> open_record(const BatchCommand& c, const DataDir& dir, const Start& start,
                                       const World& world) {
-  RecorderOptions options;
-  options.dir = dir.path();
-  options.restart_from = start.source;
-  options.flush_every_s = c.record_flush_every_s;
   std::string cursor;
   if (start.checkpoint) {
     if (auto it = start.checkpoint->extensions.find(kRecorderExtension);
@@ -151,19 +148,11 @@ std::unique_ptr<Recorder> open_record(const BatchCommand& c, const DataDir& dir,
       cursor = it->second;
     }
   }
-  std::unique_ptr<Recorder> recorder;
   try {
-    recorder = std::make_unique<Recorder>(options, world, cursor);
+    return open_record_segment(dir.path(), start.source, c.record_flush_every_s, world, cursor);
   } catch (const RecorderError& err) {
     throw Fail{kExitCantCreate, err.what()};
   }
-  for (const std::string& path : recorder->recovered()) {
-    spdlog::warn("{} was left open by a killed writer: marked closed (the reader keeps its rows up "
-                 "to the step the next segment starts from)", path);
-  }
-  spdlog::info("recording to {} (segment {}, from step {})", recorder->path(), recorder->segment(),
-               world.state().step);
-  return recorder;
 }
 
 int run(const BatchCommand& c, std::ostream& out) {

@@ -18,6 +18,7 @@
 #include "journal.hpp"
 #include "listener.hpp"
 #include "param_json.hpp"
+#include "record_segment.hpp"
 #include "request_handler.hpp"
 #include "sample_json.hpp"
 #include "rods/checkpoint.hpp"
@@ -298,18 +299,10 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   // The HDF5 record: a new segment from this boundary (rods/recorder.hpp).
   std::unique_ptr<Recorder> recorder;
   try {
-    RecorderOptions record;
-    record.dir = dir->path();
-    record.restart_from = start.source;
-    record.flush_every_s = c.record_flush_every_s;
-    recorder = std::make_unique<Recorder>(record, world, start.recorder_cursor);
+    recorder = open_record_segment(dir->path(), start.source, c.record_flush_every_s, world, start.recorder_cursor);
   } catch (const RecorderError& err) {
     throw Fail{kExitCantCreate, err.what()};
   }
-  for (const std::string& path : recorder->recovered()) {
-    spdlog::warn("{} was left open by a killed writer: marked closed", path);
-  }
-  spdlog::info("recording to {} (segment {})", recorder->path(), recorder->segment());
 
   CheckpointWriter writer(dir->checkpoints());
   SimRunner runner(std::move(world), ro, &writer, journal.get(), std::move(start.daemon));

@@ -17,7 +17,7 @@
 // marked "open for writing"; SWMR readers open it anyway, and the next segment's recorder
 // clears the mark so that any reader can. A segment is set up as .run-<k>.h5.tmp and appears
 // under its name only once it is in SWMR mode, so a kill during set-up leaves no unreadable
-// run-<k>.h5.
+// run-<k>.h5. An earlier segment too damaged to open is moved to <dir>/damaged/ (set_aside()).
 //
 // Layout of a segment (shapes: T rows in time, N rods per frame, padded):
 //
@@ -110,6 +110,12 @@ class Recorder {
   int segment() const;
   // Earlier segments found marked "open for writing" (left by a killed writer) and cleared.
   const std::vector<std::string>& recovered() const;
+  // Earlier segments that do not open at all (truncated, overwritten), moved to DIR/damaged/ so
+  // that readers skip them; the run goes on in a new segment and loses only their rows.
+  struct SetAside {
+    std::string path, moved_to, why;
+  };
+  const std::vector<SetAside>& set_aside() const;
 
   struct Stats {
     std::int64_t samples = 0, snapshots = 0, fields = 0, lineage_rows = 0, commands = 0;

@@ -233,6 +233,7 @@ struct Recorder::Impl {
   h5::File file;
   bool open = false;
   std::vector<std::string> recovered;
+  std::vector<SetAside> set_aside;
   Stats stats;
 
   // Cadences: the next time a snapshot / field is due, and the interval it was planned with.
@@ -269,15 +270,26 @@ struct Recorder::Impl {
 
   // ---- The segment's file and everything in it, before SWMR -----------------------------------
 
+  // A segment left open by a killed writer is marked closed. One that does not open even then
+  // (truncated, overwritten) is moved to DIR/damaged/, where readers do not look: refusing to
+  // start would only make systemd restart rodd into the same refusal forever.
   void recover_earlier(const std::vector<std::string>& earlier) {
     for (const std::string& path : earlier) {
       if (h5::File::opens_read_only(path)) continue;
       std::string why;
-      if (!h5::File::clear_status_flags(path, &why)) {
-        throw RecorderError("earlier segment '" + path + "' cannot be opened even after clearing "
-                            "its open-for-writing mark (" + why + "); move it aside to go on");
+      if (h5::File::clear_status_flags(path, &why)) {
+        recovered.push_back(path);
+        continue;
       }
-      recovered.push_back(path);
+      const fs::path aside = fs::path(options.dir) / "damaged" / fs::path(path).filename();
+      std::error_code ec;
+      fs::create_directories(aside.parent_path(), ec);
+      if (!ec) fs::rename(path, aside, ec);
+      if (ec) {
+        throw RecorderError("earlier segment '" + path + "' is damaged (" + why + ") and cannot be moved to " +
+                            aside.string() + ": " + ec.message());
+      }
+      set_aside.push_back({path, aside.string(), why});
     }
   }
 
@@ -827,6 +839,7 @@ std::string Recorder::cursor() const {
 const std::string& Recorder::path() const { return impl_->file.path(); }
 int Recorder::segment() const { return impl_->segment; }
 const std::vector<std::string>& Recorder::recovered() const { return impl_->recovered; }
+const std::vector<Recorder::SetAside>& Recorder::set_aside() const { return impl_->set_aside; }
 const Recorder::Stats& Recorder::stats() const { return impl_->stats; }
 
 }  // namespace rods

@@ -329,6 +329,37 @@ TEST(Recorder, AMissingDirectoryIsAnErrorNamingIt) {
   }
 }
 
+// Issue 14 item 7: a damaged earlier segment does not block every restart (a code systemd
+// restarts, so it looped): it is moved aside, named, and the run goes on in a new segment.
+TEST(Recorder, ADamagedEarlierSegmentIsMovedAsideAndTheRunGoesOn) {
+  TempDir dir;
+  World world(small_channel());
+  RecorderOptions options;
+  options.dir = dir.path();
+  {
+    Recorder first(options, world);
+    for (int k = 0; k < 1000; ++k) {
+      world.step();
+      first.after_step(world);
+    }
+    first.close();
+  }
+  const std::string damaged = dir / "run-0000.h5";
+  fs::resize_file(damaged, 5000);  // truncate -s 5000
+  Recorder second(options, world);
+  EXPECT_EQ(second.segment(), 1);
+  ASSERT_EQ(second.set_aside().size(), 1u);
+  EXPECT_EQ(second.set_aside()[0].path, damaged);
+  EXPECT_EQ(second.set_aside()[0].moved_to, dir / "damaged/run-0000.h5");
+  EXPECT_FALSE(second.set_aside()[0].why.empty());
+  EXPECT_FALSE(fs::exists(damaged));
+  EXPECT_TRUE(fs::exists(dir / "damaged/run-0000.h5"));
+  EXPECT_EQ(recorder_segments(dir.path()), (std::vector<std::string>{dir / "run-0001.h5"}));
+  world.step();
+  second.after_step(world);
+  second.close();
+}
+
 // ---- SIGKILL in the middle of writing ------------------------------------------------------------
 
 // A child that records every sample as its own block, with a snapshot at every sample, forever.
