@@ -5,6 +5,7 @@ find_package(Boost 1.74 REQUIRED)  # Asio is header-only in 1.74 (Boost.System i
 add_library(rods_daemon STATIC
   checkpoint_writer.cpp
   daemon_command.cpp
+  daemon_record.cpp
   endpoint.cpp
   journal.cpp
   listener.cpp

@@ -11,19 +11,20 @@
 
 #include "checkpoint_writer.hpp"
 #include "cli_numbers.hpp"
+#include "daemon_record.hpp"
 #include "data_dir.hpp"
 #include "endpoint.hpp"
-#include "fresh_world.hpp"
 #include "exit_codes.hpp"
+#include "fresh_world.hpp"
 #include "journal.hpp"
 #include "listener.hpp"
 #include "param_json.hpp"
 #include "record_segment.hpp"
 #include "request_handler.hpp"
-#include "sample_json.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/recorder.hpp"
 #include "rods/world.hpp"
+#include "sample_json.hpp"
 #include "schedule.hpp"
 #include "signals.hpp"
 #include "sim_runner.hpp"
@@ -297,20 +298,21 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   if (c.until > 0) ro.pause_at = c.until;
 
   // The HDF5 record: a new segment from this boundary (rods/recorder.hpp).
-  std::unique_ptr<Recorder> recorder;
+  std::unique_ptr<DaemonRecord> record;
   try {
-    recorder = open_record_segment(dir->path(), start.source, c.record_flush_every_s, world, start.recorder_cursor);
+    record = std::make_unique<DaemonRecord>(
+        open_record_segment(dir->path(), start.source, c.record_flush_every_s, world, start.recorder_cursor),
+        dir->path(), c.record_flush_every_s);
   } catch (const RecorderError& err) {
     throw Fail{kExitCantCreate, err.what()};
   }
 
   CheckpointWriter writer(dir->checkpoints());
   SimRunner runner(std::move(world), ro, &writer, journal.get(), std::move(start.daemon));
-  Recorder* rec = recorder.get();
+  DaemonRecord* rec = record.get();
   runner.after_step([rec](const World& w) { rec->after_step(w); });
   runner.add_extensions([rec](std::map<std::string, std::string>& extensions) {
-    rec->flush(/*durable=*/true);  // every row the checkpoint covers is on disk first
-    extensions[kRecorderExtension] = rec->cursor();
+    extensions[kRecorderExtension] = rec->flush_for_checkpoint();
   });
   runner.on_journal([rec](std::int64_t step, double time, const std::string& line) {
     rec->record_command(step, time, line);
@@ -357,13 +359,8 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   }
   notify_systemd("STOPPING=1");
   runner.request_stop();  // when io ended first (it never should)
-  int code = runner.join();
-  try {
-    recorder->close();
-  } catch (const RecorderError& err) {
-    spdlog::error("closing the record: {}", err.what());
-    if (code == kExitOk) code = kExitCantCreate;
-  }
+  const int code = runner.join();
+  record->close();
   remove_endpoint_files(dir->path());
   spdlog::info("rodd exits with status {}", code);
   return code;

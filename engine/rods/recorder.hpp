@@ -101,6 +101,10 @@ class Recorder {
   void flush(bool durable = false);
   // flush(true), then close the file (it is then marked complete). Throws RecorderError.
   void close();
+  // After a write failed: drops what is buffered and closes the file without writing into it
+  // again (retrying a failed block would only extend its datasets on a full disk). Never throws;
+  // cursor() still tells the cadences, for a new segment to take them up.
+  void abandon();
 
   // The state to store in a checkpoint (extension kRecorderExtension): the next snapshot and
   // field times, so a restart takes them exactly where the checkpoint left them.

@@ -827,6 +827,15 @@ void Recorder::close() {
   }
 }
 
+void Recorder::abandon() {
+  Impl& m = *impl_;
+  m.open = false;  // close() and the destructor leave the file alone from now on
+  try {
+    m.file.close();  // its datasets close with the Impl; nothing more is written
+  } catch (const h5::Error&) {  // the write that failed was reported already
+  }
+}
+
 std::string Recorder::cursor() const {
   const Impl& m = *impl_;
   return "rods-recorder 1\nsegment " + std::to_string(m.segment) +
