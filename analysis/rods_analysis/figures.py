@@ -240,7 +240,7 @@ def tau_q_pdf(laminar: Sequence[LaminarResult], out_dir: str, scale_name: str) -
         ax.legend(loc="upper right")
     ax.set_xlabel("laminar period τ_Q (Q > Q*) [time]")
     ax.set_ylabel("PDF F(τ_Q) [1/time]")
-    ax.set_title("Laminar periods and power-law fit F ∝ τ^−β (CSN)" + _scale_title(scale_name))
+    ax.set_title(r"Laminar periods and power-law fit $F \propto \tau^{-\beta}$ (CSN)" + _scale_title(scale_name))
     return _save(fig, out_dir, "tau_q_pdf.png")
 
 
@@ -359,7 +359,7 @@ def local_pressure_pdfs(results: Sequence[PressureResult], out_dir: str, scale_n
             if fit is not None:
                 x = np.geomspace(fit.lo, fit.hi, 20)
                 ax.loglog(x, fit.amplitude * x ** (-fit.exponent), "-", color=c, lw=1.5,
-                          label=f"  fit ∝ P^−{fit.exponent:.2f}±{fit.exponent_stderr:.2f}")
+                          label=f"  fit ∝ $P^{{-{fit.exponent:.2f}}}$ ± {fit.exponent_stderr:.2f}")
         if res.p0 > 0:
             from .continuum import uniform_z_pressure_pdf
 
