@@ -342,6 +342,15 @@ def total_cost_seconds(specs: Sequence[RunSpec]) -> float:
     return sum(s.cost_seconds() for s in specs)
 
 
+def duration_text(seconds: float) -> str:
+    """An estimate for people: "about 40 s", "about 12 min", "about 3.5 h" (never "about 0 min")."""
+    if seconds < 59.5:
+        return f"about {max(1, round(seconds))} s"
+    if seconds < 3570:
+        return f"about {round(seconds / 60)} min"
+    return f"about {seconds / 3600:.1f} h"
+
+
 __all__ = [
     "Change",
     "RunSpec",
@@ -349,6 +358,7 @@ __all__ = [
     "Scale",
     "config_text",
     "cycle_mu_values",
+    "duration_text",
     "protocol",
     "read_study",
     "rodd_arguments",
