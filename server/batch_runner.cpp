@@ -6,6 +6,7 @@
 #include <csignal>
 #include <limits>
 
+#include "batch_eta.hpp"
 #include "exit_codes.hpp"
 #include "signals.hpp"
 
@@ -52,7 +53,6 @@ void close_record(Recorder* recorder) {
 int run_batch_steps(World& world, BatchOptions options, std::ostream& result_out) {
   const auto start = clock::now();
   auto last_report = start;
-  const double t_start = world.state().time;
   std::int64_t rod_steps_at_report = world.timings().rod_steps;
   double next_autosave =
       next_autosave_after(world.state().time, world.params().dt, options.autosave_every);
@@ -119,11 +119,10 @@ int run_batch_steps(World& world, BatchOptions options, std::ostream& result_out
       const double since = std::chrono::duration<double>(now - last_report).count();
       if (since < options.progress_every_s) continue;
       const Observables& o = world.observables();
-      const double elapsed = std::chrono::duration<double>(now - start).count();
-      const double done = world.state().time - t_start;
-      const double eta = done > 0 ? elapsed * (options.until - world.state().time) / done : -1.0;
       const double rate =
           static_cast<double>(world.timings().rod_steps - rod_steps_at_report) / since;
+      const double eta = eta_seconds(world.state().time, options.until, world.params().dt,
+                                     world.state().rods.size(), rate);
       spdlog::info("t={:.3f}/{:g} N={} Q={:.3f} <Px>={:.4g} <Pz>={:.4g} rod-steps/s={:.3g} ETA {}",
                    world.state().time, options.until, world.state().rods.size(), o.Q,
                    o.pressure_x, o.pressure_z, rate, format_duration(eta));
