@@ -283,7 +283,21 @@ class PictureTest(RunDir):
         self.assertEqual(picture.frame_range("-1"), (-1, None, 1))
 
 
+@unittest.skipIf(vtk_export._vtk_missing is not None, "python3-vtk9 is not installed (deploy/setup.sh installs it)")
 class VtkExportTest(RunDir):
+    def test_export_is_binary_compressed_and_small(self):
+        # Issue 14 item 25: ASCII with 17 digits was 17 MB for 30 frames of 550 rods.
+        frames = [frame_at(5000 * (k + 1), 550, self.rng) for k in range(3)]
+        self.seg(0, 0, np.arange(1, 41) * SAMPLE_STEPS, frames=frames)
+        out = os.path.join(self.dir, "pv")
+        with reader.open_run(self.dir) as run:
+            vtk_export.export_run(run, out)
+        info = vtk_export.check_vtp(os.path.join(out, "rods_00002.vtp"))
+        self.assertTrue(info["compressed"])
+        self.assertEqual(info["polys"], 550)
+        size = os.path.getsize(os.path.join(out, "rods_00002.vtp"))
+        self.assertLess(size, 17e6 / 30 / 3, f"{size} bytes for one frame of 550 rods")
+
     def test_export_is_consistent_and_opens(self):
         frames = [frame_at(5000, 5, self.rng), frame_at(10000, 9, self.rng)]
         self.seg(0, 0, np.arange(1, 21) * SAMPLE_STEPS, frames=frames)
@@ -297,10 +311,7 @@ class VtkExportTest(RunDir):
         self.assertEqual(info["points"], 9 * 2 * vtk_export.ARC_POINTS)
         self.assertIn("phi", info["cell_arrays"])
         self.assertIn("virial_xx", info["cell_arrays"])
-        try:
-            from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
-        except ImportError:
-            self.skipTest("python3-vtk9 not installed: checked at the schema level only")
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
         r = vtkXMLPolyDataReader()
         r.SetFileName(os.path.join(out, "rods_00001.vtp"))
         r.Update()
