@@ -1,37 +1,11 @@
 #!/usr/bin/python3
-"""ParaView export of a recorded run: one .vtp per snapshot (a capsule polygon per rod, per-rod
-data as cell data) and a .pvd collection to open in ParaView.
-
-    /usr/bin/python3 analysis/export_vtk.py RUN_DIR                 # -> RUN_DIR/paraview/rods.pvd
-    /usr/bin/python3 analysis/export_vtk.py RUN_DIR -o out/ --frames 0:100:5
-"""
-
-import argparse
+"""ParaView export of a recorded run (rods_analysis/export_tool.py; installed as rods-export-vtk)."""
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from rods_analysis import picture, reader, vtk_export  # noqa: E402
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("run", help="run directory (rodd --data-dir)")
-    ap.add_argument("-o", "--out-dir", help="output directory (default RUN/paraview)")
-    ap.add_argument("--frames", default="0:", help="snapshots START:STOP[:EVERY] (default all)")
-    args = ap.parse_args(argv)
-    try:
-        start, stop, every = picture.frame_range(args.frames)
-        with reader.open_run(args.run) as run:
-            out = args.out_dir or os.path.join(args.run, "paraview")
-            pvd = vtk_export.export_run(run, out, start, stop, every)
-            print(f"{pvd} ({len(vtk_export.check_pvd(pvd)) // 2} time steps)")
-    except (reader.RecordError, ValueError) as err:
-        print(f"export_vtk: {err}", file=sys.stderr)
-        return 1
-    return 0
-
+from rods_analysis import commands  # noqa: E402  (standard library only)
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(commands.export_vtk())

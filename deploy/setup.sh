@@ -8,6 +8,7 @@ packages=(
   libspdlog-dev libfmt-dev libhdf5-dev hdf5-tools nlohmann-json3-dev libtomlplusplus-dev
   libcli11-dev librandom123-dev libxxhash-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py python3-vtk9
+  python3-venv python3-pip python3-setuptools  # pip install -e analysis into a venv (analysis/README.md)
   netcat-openbsd procps
   slurmctld slurmd slurm-client
   clang              # the libFuzzer build of server/fuzz (server/DAEMON.md "Fuzzing")

@@ -22,7 +22,8 @@ class SetupPackages(unittest.TestCase):
                              "systemd": "systemd-analyze in deploy/check-systemd-unit.sh",
                              "ffmpeg": "the movie recipe (engine/RECORDING.md, analysis/render.py)",
                              "hdf5-tools": "h5dump in the recording docs",
-                             "python3-vtk9": "the ParaView export test"}.items():
+                             "python3-vtk9": "the ParaView export (VTK's writer and reader)",
+                             "python3-venv": "the package test: pip install -e analysis into a venv"}.items():
             self.assertIn(package, packages, f"deploy/setup.sh must install {package}: {why}")
 
     def test_the_documents_name_no_tool_setup_leaves_out(self):

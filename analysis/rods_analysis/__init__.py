@@ -13,9 +13,23 @@ Modules, one concept each:
 
 Everything takes plain numpy arrays (times in simulation units, stresses in the engine's units)
 and returns small frozen dataclasses or named tuples; nothing reads files.
+
+The tools (reader, render, export, client) are console commands of the package
+(``commands.py``); importing it imports nothing heavy, so they can say what is missing.
 """
 
-from . import binning, continuum, correlations, hysteresis, order, powerlaw, pressure, timeseries
+import importlib
+
+_ESTIMATORS = ("binning", "continuum", "correlations", "hysteresis", "order", "powerlaw", "pressure",
+               "timeseries")
+
+
+def __getattr__(name):
+    # ``rods_analysis.order`` and friends are imported on first use (they need numpy).
+    if name in _ESTIMATORS:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "binning",

@@ -1,0 +1,1 @@
+../proto/python/rods_client.py
