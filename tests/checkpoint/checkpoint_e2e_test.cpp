@@ -165,7 +165,7 @@ TEST_F(RoddRestart, DamagedCheckpointExits65NamingTheFile) {
   const Result inspected = rodd({"--inspect-checkpoint", good});
   EXPECT_EQ(inspected.code, 0) << inspected.err;
   EXPECT_NE(inspected.out.find("format_version=1"), std::string::npos) << inspected.out;
-  EXPECT_NE(inspected.out.find("param.mu=0.29999999999999999"), std::string::npos) << inspected.out;
+  EXPECT_NE(inspected.out.find("param.mu=0.3\n"), std::string::npos) << inspected.out;  // shortest text
   EXPECT_EQ(rodd({"--inspect-checkpoint", bad}).code, 65);
 }
 

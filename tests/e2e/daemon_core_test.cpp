@@ -125,16 +125,20 @@ TEST(DaemonCore, RodctlExitCodes) {
   Rodd rodd(dir, dir / "run", {"--config", small_config(dir), "--paused"});
   ASSERT_TRUE(rodd.started()) << rodd.log();
   const std::string ep = rodd.endpoint_file();
-  // 1: an error reply, with the server's reason on stderr.
+  // 78: a parameter refused (as rodd refuses a config), with the server's reason on stderr.
   Result r = rodctl({"--endpoint-file", ep, "set", "Lx", "30"}, dir / "e");
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 78);
   EXPECT_NE(r.err.find("-32003"), std::string::npos) << r.err;
   r = rodctl({"--endpoint-file", ep, "set", "mu", "-1"}, dir / "f");
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 78);
   EXPECT_NE(r.err.find("-32005"), std::string::npos) << r.err;
   r = rodctl({"--endpoint-file", ep, "get", "nu"}, dir / "g");
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 78);
   EXPECT_NE(r.err.find("did you mean \"mu\""), std::string::npos) << r.err;
+  // 1: any other error reply.
+  r = rodctl({"--endpoint-file", ep, "query", "stress"}, dir / "g2");  // no sample yet: -32012
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("-32012"), std::string::npos) << r.err;
   // 75: no reply in time (advance far while the reply waits for the target).
   r = rodctl({"--endpoint-file", ep, "--timeout", "0.5", "advance", "100000"}, dir / "h");
   EXPECT_EQ(r.code, 75) << r.err;
