@@ -19,18 +19,12 @@
 
 #include "../support/child_process.hpp"
 #include "../support/temp_dir.hpp"
+#include "../support/test_world.hpp"
 #include "rods/params.hpp"
 
 namespace rods::test {
 
-// A 20 × 20 channel: it fills by t ≈ 3 (≈ 65 rods), then rods divide and leave every time unit,
-// at ≈ 25 time units per wall second on one core.
-inline Params small_channel() {
-  Params p;
-  p.Lx = 20.0;
-  p.Lz = 20.0;
-  return p;
-}
+using testing::small_channel;
 
 using testing::read_file;
 using testing::TempDir;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../support/temp_dir.hpp"
+#include "../support/test_world.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/recorder.hpp"
 #include "rods/world.hpp"
@@ -28,13 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A 20 × 20 channel: full (≈ 65 rods) by t ≈ 3, then rods divide and leave every time unit.
-Params small_channel() {
-  Params p;
-  p.Lx = 20.0;
-  p.Lz = 20.0;
-  return p;
-}
+using testing::small_channel;  // full (≈ 65 rods) by t ≈ 3, then rods divide and leave every time unit
 
 using testing::TempDir;
 

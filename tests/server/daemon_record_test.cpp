@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "../support/temp_dir.hpp"
+#include "../support/test_world.hpp"
 #include "daemon_record.hpp"
 #include "record_segment.hpp"
 
@@ -21,12 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Params small_channel() {
-  Params p;
-  p.Lx = 20.0;
-  p.Lz = 20.0;
-  return p;
-}
+using testing::small_channel;
 
 // Steps until `done` or `limit` of wall time; false on the time limit.
 template <typename Done>

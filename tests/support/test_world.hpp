@@ -41,6 +41,15 @@ inline Params open_space(double width = 1000.0, double length = 1000.0) {
   return p;
 }
 
+// A 20 × 20 channel: it fills by t ≈ 3 (≈ 65 rods), then rods divide and leave every time unit,
+// at ≈ 25 time units per wall second on one core.
+inline Params small_channel() {
+  Params p;
+  p.Lx = 20.0;
+  p.Lz = 20.0;
+  return p;
+}
+
 // Kinetic energy ½ m v² + ½ I ω² with the engine's mass model.
 inline double kinetic_energy(const World& w) {
   const RodStore& r = w.state().rods;
