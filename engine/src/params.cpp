@@ -6,7 +6,6 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "rods/nearest_name.hpp"
 
@@ -243,19 +242,6 @@ void validate(const Params& p) {
           "parameter 'ell0' = " + format_param_value(p.ell0) +
               " leaves no room for initial rods: need ell0 < Lx/2 = " +
               format_param_value(p.Lx / 2.0) + " (increase Lx or decrease ell0)");
-  // N0 disjoint capsules of length ≥ ℓ0 must fit where the initial ones can lie: centres in
-  // |x| < Lx/2 − ℓ0, |z| < Lz/4, each capsule within its longest half-extent of its centre. More
-  // than this area holds is impossible (random placement gives up well before it, caught at start).
-  const double cylinder_min = p.length_includes_caps ? p.ell0 - 1.0 : p.ell0;
-  const double half_extent_max = p.length_includes_caps ? p.ell0 : p.ell0 + 0.5;
-  const double reach_area = (p.Lx - 2.0 * p.ell0 + 2.0 * half_extent_max) * (0.5 * p.Lz + 2.0 * half_extent_max);
-  const double capacity = std::floor(reach_area / (cylinder_min + 0.25 * std::numbers::pi));
-  require(static_cast<double>(p.N0) <= capacity, "N0", format_param_value(p.N0),
-          "<= " + number_text(capacity),
-          "parameter 'N0' = " + format_param_value(p.N0) + " rods cannot fit in the initial band of a " +
-              number_text(p.Lx) + " x " + number_text(p.Lz) + " channel with ell0 = " +
-              number_text(p.ell0) + ": at most " + number_text(capacity) +
-              " could (decrease N0 or ell0, or enlarge the channel)");
   require(p.sample_interval >= p.dt, "sample_interval", format_param_value(p.sample_interval),
           ">= dt = " + format_param_value(p.dt),
           "parameter 'sample_interval' = " + format_param_value(p.sample_interval) +
