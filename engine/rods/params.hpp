@@ -30,6 +30,9 @@ struct Params {
   double growth_rate_cv = 0.1;        // coefficient of variation of a_g [1]
   double division_length_cv = 0.2;    // coefficient of variation of ℓ_m [1]
   double division_kick = 0.0;         // half-width ε of the uniform angular kick at division [rad]
+  bool division_kick_about_inner_cap = false;  // rotate each daughter about its inner cap centre
+                                               // (daughters cannot overlap) instead of its centre
+  double division_spin = 0.0;         // half-width of the uniform angular-velocity kick [1/time]
 
   // Contacts (MODEL.md §3, §4).
   double k_n = 2e6;                   // Hertz stiffness [mass/(d^(1/2) time²)]

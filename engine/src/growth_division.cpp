@@ -67,11 +67,26 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
     d.vz = v.z;
     d.omega = parent.omega;
     d.theta = parent.theta;
+    d.length = daughter_length;
     if (p.division_kick > 0.0) {
       RandomStream kick(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionKick);
-      d.theta += p.division_kick * (2.0 * kick.uniform() - 1.0);
+      const double turn = p.division_kick * (2.0 * kick.uniform() - 1.0);
+      d.theta += turn;
+      if (p.division_kick_about_inner_cap) {
+        // The inner cap centres sit d apart on the parent's axis (at ±d/2 from its centre):
+        // turning each daughter about its own keeps them touching at one point, and for
+        // |turn| < π/2 the two segments only diverge, so the daughters never overlap.
+        const double h = half_length(daughter_length, caps);
+        const Vec2 pivot = Vec2{parent.x, parent.z} + (side * (offset - h)) * u;
+        const Vec2 axis{std::cos(d.theta), std::sin(d.theta)};
+        d.x = pivot.x + side * h * axis.x;
+        d.z = pivot.z + side * h * axis.z;
+      }
     }
-    d.length = daughter_length;
+    if (p.division_spin > 0.0) {
+      RandomStream spin(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionSpin);
+      d.omega += p.division_spin * (2.0 * spin.uniform() - 1.0);
+    }
     const NewbornTraits traits = draw_newborn_traits(p, d.id, daughter_length);
     d.growth_rate = traits.growth_rate;
     d.division_length = traits.division_length;

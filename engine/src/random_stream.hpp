@@ -16,6 +16,7 @@ enum class RandomPurpose : std::uint32_t {
   kDivisionLength = 2,
   kDivisionKick = 3,
   kPlacement = 4,
+  kDivisionSpin = 5,
 };
 
 class RandomStream {

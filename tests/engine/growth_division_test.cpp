@@ -97,6 +97,68 @@ TEST(Division, KickIsBoundedAndKeyedByDaughterId) {
   for (const Rod& k : a) EXPECT_LE(std::fabs(k.theta - parent.theta), 0.05);
 }
 
+TEST(Division, KickAboutInnerCapsKeepsTheDaughtersTouchingWithoutOverlap) {
+  // Turning each daughter about its inner cap centre (±d/2 from the parent's centre on its
+  // axis) leaves those centres in place: the daughters touch at exactly one point for any pair
+  // of turns below π/2, whatever the kick, and their outer tips swing by 2h sin(turn).
+  Params params;
+  params.division_kick = 1.2;
+  params.division_kick_about_inner_cap = true;
+  const Rod parent = moving_parent();
+  const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  const Vec2 r{parent.x, parent.z};
+  auto seg = [&](const Rod& k) {
+    return Segment{{k.x, k.z}, {std::cos(k.theta), std::sin(k.theta)}, half_length(k.length, true)};
+  };
+  for (std::int64_t first = 0; first < 400; first += 2) {
+    const auto kids = divide(parent, params, first, 0.0);
+    EXPECT_GT(std::fabs(kids[0].theta - kids[1].theta), 0.0);
+    EXPECT_NEAR(std::sqrt(closest_points(seg(kids[0]), seg(kids[1])).distance2), 1.0, 1e-12);
+    for (int k = 0; k < 2; ++k) {
+      const Rod& kid = kids[static_cast<std::size_t>(k)];
+      const double side = k == 0 ? -1.0 : 1.0;
+      const double h = half_length(kid.length, true);
+      const Vec2 axis{std::cos(kid.theta), std::sin(kid.theta)};
+      const Vec2 inner = Vec2{kid.x, kid.z} - (side * h) * axis;
+      EXPECT_NEAR(norm2(inner - (r + (0.5 * side) * u)), 0.0, 1e-24);
+      EXPECT_LE(std::fabs(kid.theta - parent.theta), 1.2);
+    }
+  }
+}
+
+TEST(Division, SpinKickIsBoundedKeyedByIdAndLeavesPoseAndMomentum) {
+  Params params;
+  params.division_spin = 2.0;
+  const Rod parent = moving_parent();
+  const auto plain = divide(parent, Params{}, 40, 0.0);
+  const auto a = divide(parent, params, 40, 0.0);
+  const auto b = divide(parent, params, 40, 0.0);
+  double spread = 0.0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a[k].omega, b[k].omega);
+    EXPECT_LE(std::fabs(a[k].omega - parent.omega), 2.0);
+    spread += std::fabs(a[k].omega - parent.omega);
+    EXPECT_EQ(a[k].x, plain[k].x);
+    EXPECT_EQ(a[k].z, plain[k].z);
+    EXPECT_EQ(a[k].theta, plain[k].theta);
+    EXPECT_EQ(a[k].vx, plain[k].vx);
+    EXPECT_EQ(a[k].vz, plain[k].vz);
+  }
+  EXPECT_GT(spread, 0.0);
+  // Over many divisions the kicks are uniform on [−2, 2]: mean 0, variance 4/3.
+  double s = 0, s2 = 0;
+  const int n = 20000;
+  for (int id = 0; id < n; id += 2) {
+    for (const Rod& k : divide(parent, params, id, 0.0)) {
+      const double w = k.omega - parent.omega;
+      s += w;
+      s2 += w * w;
+    }
+  }
+  EXPECT_NEAR(s / n, 0.0, 0.05);
+  EXPECT_NEAR(s2 / n, 4.0 / 3.0, 0.05);
+}
+
 TEST(NewbornTraits, ConstraintsAndMomentsOfTheDraws) {
   // n = 20000 rods: the sample mean of a_g has σ = 0.1/√n = 7e-4 and its cv ~0.5 %; ℓ_m is
   // truncated below at l_birth = 4 (≈0.6 % of N(8, 1.6²) below it... well below its mean), so
