@@ -32,6 +32,8 @@ struct Params {
   double division_kick = 0.0;         // half-width ε of the uniform angular kick at division [rad]
   bool division_kick_about_inner_cap = false;  // rotate each daughter about its inner cap centre
                                                // (daughters cannot overlap) instead of its centre
+  double division_kick_room = 1.0;    // extra overlap a kicked daughter may make with the rods
+                                      // touching her parent; 1 (a full diameter): unlimited [d]
   double division_spin = 0.0;         // half-width of the uniform angular-velocity kick [1/time]
 
   // Contacts (MODEL.md §3, §4).
@@ -71,6 +73,9 @@ struct Params {
   // Execution: not physics. Results are bit-identical for any value.
   std::int64_t threads = 1;           // threads of the force loop
 };
+
+// division_kick_room at or above this leaves the kick unlimited (the behaviour before the limit).
+inline constexpr double kUnlimitedKickRoom = 1.0;
 
 // A parameter value as it crosses a boundary (TOML, protocol, journal).
 using ParamValue = std::variant<bool, std::int64_t, double, std::string>;

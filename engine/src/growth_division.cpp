@@ -1,5 +1,6 @@
 #include "growth_division.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -42,8 +43,33 @@ NewbornTraits draw_newborn_traits(const Params& p, std::int64_t id, double birth
   return out;
 }
 
+namespace {
+
+// Deepest overlap of a rod segment with any of the given segments (0 when none touches).
+double deepest_overlap(const Segment& rod, const std::vector<Segment>& others) {
+  double deepest = 0.0;
+  for (const Segment& other : others) {
+    const double dist2 = closest_points(rod, other).distance2;
+    if (dist2 < 1.0) deepest = std::max(deepest, 1.0 - std::sqrt(dist2));
+  }
+  return deepest;
+}
+
+// The centre of a daughter turned by `turn` from the parent's axis u: about her own centre, or
+// about her inner cap centre, which sits at ±d/2 from the parent's centre on its axis; turning
+// each daughter about that point keeps the sisters touching at one point, and for |turn| < π/2
+// their segments only diverge, so they never overlap.
+Vec2 turned_centre(const Vec2& centre, const Vec2& parent_centre, const Vec2& u, double side,
+                   double offset, double h, double theta, bool about_inner_cap) {
+  if (!about_inner_cap) return centre;
+  const Vec2 pivot = parent_centre + (side * (offset - h)) * u;
+  return pivot + (side * h) * Vec2{std::cos(theta), std::sin(theta)};
+}
+
+}  // namespace
+
 std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first_id,
-                          double time) {
+                          double time, const std::vector<Segment>& touching) {
   const bool caps = p.length_includes_caps;
   // Daughters tile the parent: each has half its tip-to-tip extent T, centred at ±T/4. With the
   // caps included this is MODEL.md's rule (length l/2 at ±l/4); with the caps excluded, halving
@@ -51,7 +77,9 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
   const double extent = tip_to_tip(parent.length, caps);
   const double daughter_length = caps ? 0.5 * extent : 0.5 * extent - 1.0;
   const double offset = 0.25 * extent;
+  const double h = half_length(daughter_length, caps);
   const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  const Vec2 r{parent.x, parent.z};
   std::array<Rod, 2> out;
   for (int k = 0; k < 2; ++k) {
     const double side = k == 0 ? -1.0 : 1.0;
@@ -59,8 +87,9 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
     d.id = first_id + k;
     d.parent_id = parent.id;
     const Vec2 arm = (side * offset) * u;
-    d.x = parent.x + arm.x;
-    d.z = parent.z + arm.z;
+    const Vec2 centre = r + arm;
+    d.x = centre.x;
+    d.z = centre.z;
     const Vec2 v = Vec2{parent.vx, parent.vz} + cross(parent.omega, arm) +
                    (parent.growth_rate * side * offset) * u;
     d.vx = v.x;
@@ -70,18 +99,22 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
     d.length = daughter_length;
     if (p.division_kick > 0.0) {
       RandomStream kick(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionKick);
-      const double turn = p.division_kick * (2.0 * kick.uniform() - 1.0);
-      d.theta += turn;
-      if (p.division_kick_about_inner_cap) {
-        // The inner cap centres sit d apart on the parent's axis (at ±d/2 from its centre):
-        // turning each daughter about its own keeps them touching at one point, and for
-        // |turn| < π/2 the two segments only diverge, so the daughters never overlap.
-        const double h = half_length(daughter_length, caps);
-        const Vec2 pivot = Vec2{parent.x, parent.z} + (side * (offset - h)) * u;
-        const Vec2 axis{std::cos(d.theta), std::sin(d.theta)};
-        d.x = pivot.x + side * h * axis.x;
-        d.z = pivot.z + side * h * axis.z;
+      double turn = p.division_kick * (2.0 * kick.uniform() - 1.0);
+      const bool limited = p.division_kick_room < kUnlimitedKickRoom && !touching.empty();
+      const double unturned = limited ? deepest_overlap({centre, u, h}, touching) : 0.0;
+      for (int halving = 0; limited && turn != 0.0; ++halving) {
+        const double theta = parent.theta + turn;
+        const Vec2 c = turned_centre(centre, r, u, side, offset, h, theta,
+                                     p.division_kick_about_inner_cap);
+        const Segment turned{c, {std::cos(theta), std::sin(theta)}, h};
+        if (deepest_overlap(turned, touching) <= unturned + p.division_kick_room) break;
+        turn = halving < kKickHalvings ? 0.5 * turn : 0.0;
       }
+      d.theta = parent.theta + turn;
+      const Vec2 c = turned_centre(centre, r, u, side, offset, h, d.theta,
+                                   p.division_kick_about_inner_cap);
+      d.x = c.x;
+      d.z = c.z;
     }
     if (p.division_spin > 0.0) {
       RandomStream spin(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionSpin);

@@ -3,6 +3,9 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
+
+#include "rods/contact_geometry.hpp"
 
 #include "rods/params.hpp"
 #include "rods/rod_store.hpp"
@@ -22,8 +25,16 @@ NewbornTraits draw_newborn_traits(const Params& params, std::int64_t id, double 
 // velocity at its centre: v± = v + ω×(±Δ u) ± a_g Δ u, Δ the centre offset. They take ids
 // first_id and first_id + 1. Total length, mass and momentum are conserved (with caps included;
 // with caps excluded the tip-to-tip extent is what is conserved, see the .cpp).
+//
+// With a division kick, `touching` holds the axes of the rods that touch the parent (its sister
+// excluded, since she is made here): a turn that would push a daughter deeper than
+// division_kick_room into any of them than the unturned daughter already is is halved, up to
+// kKickHalvings times, then dropped, so a daughter only turns where there is room (MODEL.md §2).
 std::array<Rod, 2> divide(const Rod& parent, const Params& params, std::int64_t first_id,
-                          double time);
+                          double time, const std::vector<Segment>& touching = {});
+
+// How many times a kick that finds no room is halved before it is dropped.
+inline constexpr int kKickHalvings = 4;
 
 // N0 non-overlapping rods: centres uniform in |x| < Lx/2 − ℓ0, |z| < Lz/4, θ uniform, l uniform
 // in [ℓ0, 2ℓ0), at rest. Throws std::runtime_error when N0 rods cannot be placed.

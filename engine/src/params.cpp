@@ -34,6 +34,7 @@ const std::vector<Entry>& entries() {
     {{"division_length_cv", ParamType::kReal, "1", "coefficient of variation of the division length ℓ_m", 0.0, 1.0, false, true, {}}, &Params::division_length_cv},
     {{"division_kick", ParamType::kReal, "rad", "half-width of the uniform angular kick given to each daughter", 0.0, 1.5707963267948966, false, true, {}}, &Params::division_kick},
     {{"division_kick_about_inner_cap", ParamType::kBool, "", "the division kick rotates each daughter about its inner cap centre (the daughters keep touching at one point and cannot overlap) instead of about its own centre", 0, 1, false, true, {}}, &Params::division_kick_about_inner_cap},
+    {{"division_kick_room", ParamType::kReal, "d", "extra overlap a kicked daughter may make with the rods touching her parent beyond what the unturned daughter has; a turn that exceeds it is halved (4 times at most) or dropped; 1 leaves the kick unlimited", 0.0, 1.0, false, true, {}}, &Params::division_kick_room},
     {{"division_spin", ParamType::kReal, "1/time", "half-width of the uniform angular-velocity kick given to each daughter at division", 0.0, 1e3, false, true, {}}, &Params::division_spin},
     {{"k_n", ParamType::kReal, "mass/(d^0.5 time^2)", "Hertz contact stiffness", 0.0, 1e12, true, true, {}}, &Params::k_n},
     {{"gamma_n", ParamType::kReal, "1/(time d^alpha)", "normal damping coefficient", 0.0, 1e9, false, true, {}}, &Params::gamma_n},

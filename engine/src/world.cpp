@@ -279,6 +279,28 @@ struct World::Impl {
     throw SimulationError(failure);
   }
 
+  bool kick_is_limited() const {
+    return params.division_kick > 0.0 && params.division_kick_room < kUnlimitedKickRoom;
+  }
+
+  // The axes of the rods touching rod i now. Taken from its list but kept only when they touch,
+  // so the set does not depend on the list's history (the lists are supersets of contacts).
+  void touching_segments(std::size_t i, std::vector<Segment>& out) const {
+    const RodStore& r = state.rods;
+    const bool caps = params.length_includes_caps;
+    auto segment = [&](std::size_t k) {
+      return Segment{{r.x[k], r.z[k]}, {std::cos(r.theta[k]), std::sin(r.theta[k])},
+                     half_length(r.length[k], caps)};
+    };
+    out.clear();
+    const Segment own = segment(i);
+    const std::int32_t* partners = neighbours.partners(i);
+    for (std::int32_t k = 0; k < neighbours.partner_count(i); ++k) {
+      const Segment other = segment(static_cast<std::size_t>(partners[k]));
+      if (closest_points(own, other).distance2 < 1.0) out.push_back(other);
+    }
+  }
+
   // Phases 4 and 5: division, then outflow, in one compaction that keeps the store sorted by
   // id (survivors in order, daughters appended with fresh ids in parent order).
   void divide_and_remove() {
@@ -295,9 +317,11 @@ struct World::Impl {
     const double t_new = state.time;
     std::vector<Rod> daughters;
     daughters.reserve(2 * dividing.size());
+    std::vector<Segment> touching;
     for (std::size_t i : dividing) {
       events.push_back({r.id[i], r.parent_id[i], r.birth_time[i], RodEvent::kDivided});
-      const auto pair = divide(r.get(i), params, state.next_id, t_new);
+      if (kick_is_limited()) touching_segments(i, touching);
+      const auto pair = divide(r.get(i), params, state.next_id, t_new, touching);
       state.next_id += 2;
       daughters.push_back(pair[0]);
       daughters.push_back(pair[1]);

@@ -2,7 +2,10 @@
 // mass and momentum; draws respect their constraints and distributions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "growth_division.hpp"
 #include "rod_shape.hpp"
@@ -123,6 +126,51 @@ TEST(Division, KickAboutInnerCapsKeepsTheDaughtersTouchingWithoutOverlap) {
       EXPECT_NEAR(norm2(inner - (r + (0.5 * side) * u)), 0.0, 1e-24);
       EXPECT_LE(std::fabs(kid.theta - parent.theta), 1.2);
     }
+  }
+}
+
+TEST(Division, KickOnlyTurnsADaughterWhereThereIsRoom) {
+  // A parent along z between two neighbours touching it side by side (a jammed column): any
+  // turn pushes a daughter's outer end into a neighbour, so with no room the turns are dropped
+  // and the daughters stay collinear; with room to spare the turns are the unlimited draws; with
+  // a free neighbourhood (nothing touching) the limit has nothing to act on.
+  Params params;
+  params.division_kick = 0.2;
+  params.division_kick_about_inner_cap = true;
+  Rod parent = moving_parent();
+  parent.theta = 0.5 * std::numbers::pi;
+  parent.x = 0.0;
+  parent.z = 0.0;
+  const double h = half_length(parent.length, true);
+  const std::vector<Segment> neighbours = {{{-1.0, 0.0}, {0.0, 1.0}, h}, {{1.0, 0.0}, {0.0, 1.0}, h}};
+  params.division_kick_room = 1.0;
+  const auto free_turns = divide(parent, params, 60, 0.0, neighbours);
+  const auto no_neighbours = divide(parent, params, 60, 0.0, {});
+  params.division_kick_room = 0.0;
+  const auto jammed = divide(parent, params, 60, 0.0, neighbours);
+  params.division_kick_room = 0.9;
+  const auto roomy = divide(parent, params, 60, 0.0, neighbours);
+  params.division_kick_room = 0.0;
+  const auto alone = divide(parent, params, 60, 0.0, {});
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_NE(free_turns[k].theta, parent.theta);
+    EXPECT_EQ(free_turns[k].theta, no_neighbours[k].theta);
+    EXPECT_EQ(roomy[k].theta, free_turns[k].theta);
+    EXPECT_EQ(alone[k].theta, free_turns[k].theta);
+    EXPECT_EQ(jammed[k].theta, parent.theta);
+  }
+  // The same draw with a little room: a turn is kept only if its extra overlap fits.
+  params.division_kick_room = 0.05;
+  const auto some = divide(parent, params, 60, 0.0, neighbours);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Segment kid{{some[k].x, some[k].z}, {std::cos(some[k].theta), std::sin(some[k].theta)},
+                      half_length(some[k].length, true)};
+    double deepest = 0.0;
+    for (const Segment& n : neighbours) {
+      deepest = std::max(deepest, 1.0 - std::sqrt(std::min(1.0, closest_points(kid, n).distance2)));
+    }
+    EXPECT_LE(deepest, 0.05 + 1e-12);
+    EXPECT_LE(std::fabs(some[k].theta - parent.theta), std::fabs(free_turns[k].theta - parent.theta));
   }
 }
 
