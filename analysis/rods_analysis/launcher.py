@@ -7,8 +7,14 @@ Each run has its own data directory ``<out>/runs/<name>`` and runs as
 
 so an interrupted run continues from its newest checkpoint when the study is started again.
 A run that reached ``--until`` (exit 0 and ``state_hash=`` on stdout) gets a ``done`` marker
-holding its state hash; runs with the marker are never redone. stdout and stderr of each
-attempt are appended to ``rodd.out`` and ``rodd.log`` in the run's directory.
+holding its state hash and that ``until``; runs with the marker are never redone, unless they
+are now asked to go further than the marker's ``until`` (then rodd continues them from their
+final checkpoint). stdout and stderr of each attempt are appended to ``rodd.out`` and
+``rodd.log`` in the run's directory.
+
+Progress: a line per run started and finished, with the elapsed time and an estimate of the
+time left (the cost model of ``RunSpec.cost_seconds``, scaled by the wall time the runs
+finished so far took against it).
 
 SIGINT or SIGTERM to the launcher forwards SIGTERM to the running rodd processes (each writes
 a checkpoint and exits 0) and stops; the same command resumes.
@@ -56,8 +62,36 @@ def run_dir(out: str, spec: RunSpec) -> str:
     return os.path.join(out, kRunDir, spec.name)
 
 
+def done_until(out: str, spec: RunSpec) -> Optional[float]:
+    """The ``until`` a finished run reached (its done marker), inf for a marker without one,
+    None when the run has no done marker."""
+    try:
+        with open(os.path.join(run_dir(out, spec), kDoneMarker), encoding="utf-8") as f:
+            lines = f.read().splitlines()
+    except FileNotFoundError:
+        return None
+    for line in lines:
+        if line.startswith("until="):
+            try:
+                return float(line[len("until="):])
+            except ValueError:
+                break
+    return float("inf")
+
+
 def is_done(out: str, spec: RunSpec) -> bool:
-    return os.path.isfile(os.path.join(run_dir(out, spec), kDoneMarker))
+    """The run has a done marker for at least ``spec.until``."""
+    reached = done_until(out, spec)
+    return reached is not None and reached >= spec.until - 1e-9
+
+
+def format_duration(seconds: float) -> str:
+    """'42 s', '12 min', '3.4 h'."""
+    if seconds < 100:
+        return f"{seconds:.0f} s"
+    if seconds < 6000:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
 
 
 @dataclass
@@ -99,20 +133,41 @@ class Launcher:
         autosave_every: float,
         jobs: int = 2,
         log: Callable[[str], None] = print,
+        threads: int = 1,
     ):
         if jobs < 1:
             raise LaunchError(f"--jobs must be at least 1 (got {jobs})")
+        if threads < 1:
+            raise LaunchError(f"--threads must be at least 1 (got {threads})")
         self.rodd = rodd
         self.out = os.path.abspath(out)
         self.autosave_every = autosave_every
         self.jobs = jobs
+        self.threads = threads
         self.log = log
         self._stop_signal = 0
+        # Wall seconds and cost-model seconds of the runs finished in this invocation.
+        self._calibration = [0.0, 0.0]
 
     def _command(self, spec: RunSpec) -> List[str]:
         config = os.path.join(self.out, kConfigDir, spec.name + ".toml")
         args = rodd_arguments(spec, config, run_dir(self.out, spec), self.autosave_every)
-        return [self.rodd] + args + ["--threads", "1"]
+        return [self.rodd] + args + ["--threads", str(self.threads)]
+
+    def _seconds_left(self, pending: Sequence[RunSpec], active: Sequence[_Active]) -> float:
+        """Wall time until every pending and active run is finished, by the cost model scaled
+        by the runs finished so far (wall / model); 1 before any has finished."""
+        wall, model = self._calibration
+        scale = wall / model if model > 0 else 1.0
+        now = time.monotonic()
+        running = [max(0.0, a.spec.cost_seconds() * scale - (now - a.started)) for a in active]
+        work = sum(s.cost_seconds() * scale for s in pending) + sum(running)
+        return max(work / self.jobs, max(running, default=0.0))
+
+    def _progress(self, t0: float, pending, active) -> str:
+        left = self._seconds_left(pending, active)
+        return (f"{format_duration(time.monotonic() - t0)} elapsed, "
+                f"ETA {format_duration(left) if pending or active else 'now'}")
 
     def _start(self, spec: RunSpec) -> _Active:
         d = run_dir(self.out, spec)
@@ -190,7 +245,8 @@ class Launcher:
                 while pending and len(active) < self.jobs and not self._stop_signal:
                     spec = pending.pop(0)
                     active.append(self._start(spec))
-                    self.log(f"  start {spec.name} (until t={spec.until:g})")
+                    self.log(f"  start {spec.name} (until t={spec.until:g}) "
+                             f"[{self._progress(t0, pending, active)}]")
                 still = []
                 for a in active:
                     if a.proc.poll() is None:
@@ -199,9 +255,13 @@ class Launcher:
                     o = self._finish(a)
                     outcomes[a.spec.name] = o
                     finished += 1
+                    if o.status == "done":
+                        self._calibration[0] += o.wall_s
+                        self._calibration[1] += a.spec.cost_seconds()
+                    others = [b for b in active if b is not a and b.proc.returncode is None]
                     self.log(
                         f"  {o.status} {a.spec.name} in {o.wall_s:.0f} s "
-                        f"[{finished}/{total}, {time.monotonic() - t0:.0f} s elapsed]"
+                        f"[{finished}/{total}, {self._progress(t0, pending, others)}]"
                         + (f"\n{o.message}" if o.status == "failed" else "")
                     )
                 active = still

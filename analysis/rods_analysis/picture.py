@@ -69,6 +69,36 @@ def axis_angle_to_z(orientation: np.ndarray) -> np.ndarray:
     return np.where(phi == -90.0, 90.0, phi)
 
 
+def rod_polygons(position, orientation, length, length_includes_caps: bool = True) -> np.ndarray:
+    """Capsule outlines of rods drawn with z horizontal and x vertical: (N, 2 ARC_POINTS, 2) in
+    (z, x), as the channel pictures draw them."""
+    outlines = capsule_outlines(position, orientation, half_lengths(length, length_includes_caps))
+    return outlines[:, :, ::-1]
+
+
+def draw_channel(ax, Lx: float, Lz: float, wall_width: float = 3.0, end_width: float = 0.8) -> None:
+    """The side walls (solid, at x = ±Lx/2) and the open ends (dashed, at z = ±Lz/2) on axes
+    with z horizontal."""
+    L, half_w = 0.5 * Lz, 0.5 * Lx
+    for y in (-half_w, half_w):
+        ax.plot([-L, L], [y, y], color=WALL_COLOR, lw=wall_width, solid_capstyle="butt")
+    for zz in (-L, L):
+        ax.plot([zz, zz], [-half_w, half_w], color=WALL_COLOR, lw=end_width, ls=(0, (4, 4)))
+
+
+def channel_margin(Lz: float, ell0: float) -> float:
+    """Room beyond the open ends for the half of a rod (up to ~2ℓ0 long) whose centre is
+    still inside."""
+    return max(1.2 * ell0, 0.03 * Lz)
+
+
+def orientation_colours(orientation, cmap=None, norm=None) -> np.ndarray:
+    """RGBA per rod from its angle to the channel axis on the cyclic map."""
+    cmap = cmap or plt.get_cmap(COLOR_MAP)
+    norm = norm or matplotlib.colors.Normalize(vmin=-90.0, vmax=90.0)
+    return cmap(norm(axis_angle_to_z(orientation)))
+
+
 def nematic_q(orientation: np.ndarray) -> float:
     """Q = [⟨cos 2φ⟩² + ⟨sin 2φ⟩²]^{1/2} (MODEL.md §8) of a set of axes."""
     phi = np.radians(axis_angle_to_z(orientation))
@@ -95,15 +125,10 @@ class ChannelFigure:
         L, half_w = 0.5 * self.Lz, 0.5 * self.Lx
         ax = self.ax
         ax.set_aspect("equal")
-        # Beyond the open ends: room for the half of a rod (up to ~2ℓ0 long) whose centre is
-        # still inside.
-        margin = max(1.2 * ell0, 0.03 * self.Lz)
+        margin = channel_margin(self.Lz, ell0)
         ax.set_xlim(-L - margin, L + margin)
         ax.set_ylim(-half_w - 1.0, half_w + 1.0)
-        for y in (-half_w, half_w):   # side walls
-            ax.plot([-L, L], [y, y], color=WALL_COLOR, lw=3.0, solid_capstyle="butt")
-        for zz in (-L, L):            # open ends
-            ax.plot([zz, zz], [-half_w, half_w], color=WALL_COLOR, lw=0.8, ls=(0, (4, 4)))
+        draw_channel(ax, self.Lx, self.Lz)
         ax.set_xlabel("z [d]  (channel axis; open ends dashed)", color=WALL_COLOR)
         ax.set_ylabel("x [d]", color=WALL_COLOR)
         ax.tick_params(colors=WALL_COLOR)
@@ -123,10 +148,8 @@ class ChannelFigure:
     def draw(self, position, orientation, length, time: float, q: Optional[float] = None,
              note: str = "") -> None:
         """Puts one frame's rods in the figure. `q`: Q of the sample (computed when None)."""
-        outlines = capsule_outlines(position, orientation, half_lengths(length, self.caps))
-        # Drawn with z horizontal and x vertical: (x, z) -> (z, x).
-        self.rods.set_verts(outlines[:, :, ::-1])
-        self.rods.set_facecolors(self.cmap(self.norm(axis_angle_to_z(orientation))))
+        self.rods.set_verts(rod_polygons(position, orientation, length, self.caps))
+        self.rods.set_facecolors(orientation_colours(orientation, self.cmap, self.norm))
         n = int(np.asarray(length).size)
         q_value = nematic_q(orientation) if q is None else float(q)
         self.title.set_text(f"t = {time:.2f}    N = {n}    Q = {q_value:.3f}"
@@ -222,5 +245,6 @@ def frame_range(text: str) -> Tuple[int, Optional[int], int]:
 
 __all__: Sequence[str] = [
     "ChannelFigure", "capsule_outlines", "half_lengths", "axis_angle_to_z", "nematic_q",
+    "rod_polygons", "draw_channel", "channel_margin", "orientation_colours",
     "render_snapshot", "render_frames", "png_size", "parse_size", "frame_range",
 ]

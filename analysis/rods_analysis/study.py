@@ -25,7 +25,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import asdict, dataclass, replace
-from typing import Dict, List, Sequence, Tuple
+from typing import Dict, List, Sequence, Tuple, Union
 
 # The engine's cost model for scheduling and time estimates: a full channel holds about one rod
 # per 1.36 ℓ0 of area (measured: 115 rods at ℓ0 = 4 in 25 × 25, 300 at ℓ0 = 1.5, 564 at ℓ0 = 4 in
@@ -33,6 +33,7 @@ from typing import Dict, List, Sequence, Tuple
 kAreaPerRodOverEll0 = 1.36
 kRodStepsPerSecond = 4.0e6
 kDefaultDt = 2.0e-4
+kDefaultChannel = 55.0  # the engine's default L_x = L_z, for a run whose params leave them out
 
 
 @dataclass(frozen=True)
@@ -110,14 +111,17 @@ SCALES: Dict[str, Scale] = {
 
 @dataclass(frozen=True)
 class Change:
-    """A timed live parameter change: ``rodd --set time:name=value``."""
+    """A timed live parameter change: ``rodd --set time:name=value``.
+
+    value: a number, a bool, or the text of an enum choice (``mass_model=volume``)."""
 
     time: float
     name: str
-    value: float
+    value: Union[float, bool, str]
 
     def option(self) -> str:
-        return f"{_num(self.time)}:{self.name}={_num(self.value)}"
+        value = self.value if isinstance(self.value, str) else toml_value(self.value)
+        return f"{_num(self.time)}:{self.name}={value}"
 
 
 @dataclass(frozen=True)
@@ -156,16 +160,31 @@ class RunSpec:
         return int(self.params["seed"])
 
     def expected_rods(self) -> float:
-        return float(self.params["Lx"]) * float(self.params["Lz"]) / (kAreaPerRodOverEll0 * self.ell0)
+        lx = float(self.params.get("Lx", kDefaultChannel))
+        lz = float(self.params.get("Lz", kDefaultChannel))
+        return lx * lz / (kAreaPerRodOverEll0 * self.ell0)
 
     def cost_seconds(self) -> float:
         """Estimated single-thread wall time (the filling phase counted as full)."""
-        return self.expected_rods() * (self.until / kDefaultDt) / kRodStepsPerSecond
+        dt = float(self.params.get("dt", kDefaultDt))
+        return self.expected_rods() * (self.until / dt) / kRodStepsPerSecond
 
 
 def _num(x: float) -> str:
     """A number as the shortest exact-looking decimal: 0.15, 4, 1500 (never 0.15000000000000002)."""
     return f"{round(float(x), 10):g}" if abs(x) < 1e15 else repr(float(x))
+
+
+def toml_value(value) -> str:
+    """A parameter value as TOML: true/false, an integer in full (seeds), a float as ``_num``,
+    text quoted."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return _num(value)
+    return json.dumps(value)
 
 
 def _common(scale: Scale, ell0: float, a: float, mu: float, seed: int) -> Dict[str, object]:
@@ -252,11 +271,11 @@ kConfigDir = "configs"
 kRunDir = "runs"
 
 
-def config_text(spec: RunSpec) -> str:
+def config_text(spec: RunSpec, writer: str = "analysis/reproduce") -> str:
     """The run's TOML config: flat ``key = value`` lines as ``rodd --print-config`` names them."""
-    lines = [f"# rods study run {spec.name} ({spec.kind}); written by analysis/reproduce"]
+    lines = [f"# rods study run {spec.name} ({spec.kind}); written by {writer}"]
     for key, value in spec.params.items():
-        lines.append(f"{key} = {_num(value) if isinstance(value, (int, float)) else json.dumps(value)}")
+        lines.append(f"{key} = {toml_value(value)}")
     return "\n".join(lines) + "\n"
 
 
@@ -353,6 +372,7 @@ __all__ = [
     "read_study",
     "rodd_arguments",
     "scan_name",
+    "toml_value",
     "total_cost_seconds",
     "write_runs",
 ]

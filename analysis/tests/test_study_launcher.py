@@ -81,6 +81,34 @@ class LauncherTest(unittest.TestCase):
         self.assertEqual(len(self.attempts("a")), 1)
         self.assertEqual(len(self.attempts("c_stop")), 2)
 
+    def test_a_done_run_asked_to_go_further_is_continued(self):
+        self.launch()
+        self.assertEqual(launcher.done_until(self.out, self.specs[0]), 10.0)
+        longer = spec("a", until=15.0)
+        self.assertFalse(launcher.is_done(self.out, longer))
+        self.assertTrue(launcher.is_done(self.out, spec("a", until=8.0)))
+        runner = launcher.Launcher(self.rodd, self.out, 5.0, jobs=1, log=self.messages.append,
+                                   threads=3)
+        (o,) = runner.run([longer])
+        self.assertEqual(o.status, "done")
+        self.assertEqual(launcher.done_until(self.out, longer), 15.0)
+        first, second = self.attempts("a")
+        self.assertIn("--until 10", first)
+        self.assertIn("--until 15", second)
+        self.assertIn("--threads 3", second)
+        self.assertIsNone(launcher.done_until(self.out, spec("never_run")))
+
+    def test_progress_lines_carry_elapsed_time_and_eta(self):
+        self.launch()
+        starts = [m for m in self.messages if m.startswith("  start ")]
+        ends = [m for m in self.messages if m.startswith("  done ")]
+        self.assertEqual(len(starts), 4)
+        for line in starts + ends:
+            self.assertRegex(line, r"\d+ s elapsed, ETA (\d+ (s|min)|[0-9.]+ h|now)\]")
+        self.assertEqual(launcher.format_duration(42), "42 s")
+        self.assertEqual(launcher.format_duration(720), "12 min")
+        self.assertEqual(launcher.format_duration(3 * 3600), "3.0 h")
+
     def test_a_failure_reports_the_log(self):
         outcomes = {o.spec.name: o for o in self.launch()}
         fail = outcomes["d_fail"]
