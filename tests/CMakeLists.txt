@@ -34,5 +34,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/analysis/tests)
   add_test(NAME analysis_python
     COMMAND /usr/bin/python3 -m unittest discover -s analysis/tests -t analysis
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(analysis_python PROPERTIES LABELS unit TIMEOUT 300)
+  # The end-to-end tests (test_study_e2e, test_scan_e2e) run this build's rodd.
+  set_tests_properties(analysis_python PROPERTIES LABELS unit TIMEOUT 300
+    ENVIRONMENT "RODD=$<TARGET_FILE:rodd>")
 endif()

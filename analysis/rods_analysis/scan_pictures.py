@@ -24,6 +24,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 from . import picture  # noqa: E402
+from .scan_metrics import fmt_q  # noqa: E402
 from .reader import Frame  # noqa: E402
 
 kDpi = 100
@@ -67,7 +68,7 @@ def q_timeseries(path: str, title: str, t, q, window: Optional[Tuple[float, floa
             ax.axvspan(window[0], window[1], color="C1", alpha=0.12, lw=0, label="window")
         ax.set_xlabel("t")
     if mean is not None and np.isfinite(mean):
-        lin.axhline(mean, color="C1", lw=0.8, ls="--", label=f"⟨Q⟩ = {mean:.4f}")
+        lin.axhline(mean, color="C1", lw=0.8, ls="--", label=f"⟨Q⟩ = {fmt_q(mean)}")
         log.axhline(max(1.0 - mean, kFloor), color="C1", lw=0.8, ls="--", label="1 − ⟨Q⟩")
     lin.set_ylabel("Q")
     log.set_ylabel(f"1 − Q  (floored at {kFloor:g})")
@@ -207,8 +208,8 @@ def contact_sheet(path: str, panels: Sequence[Panel], title: str, note: str = ""
     cax = fig.add_axes([0.5 - min(0.3, 300 / W), 60 / H, 2 * min(0.3, 300 / W), 10 / H])
     bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), cax=cax,
                        orientation="horizontal", ticks=[-90, -45, 0, 45, 90])
-    bar.set_label("angle to the channel axis φ [deg] (cyclic: ±90° is one orientation)",
-                  color=kLabelColour, fontsize=8)
+    key = "angle to the channel axis φ [deg] (cyclic: ±90° is one orientation)"
+    bar.set_label(key, color=kLabelColour, fontsize=_fitting_size(key, W - 2 * kPadPx, 8))
     bar.ax.tick_params(colors=kLabelColour, labelsize=7)
     return _save(fig, path)
 
