@@ -25,6 +25,7 @@ The tables and pictures are ``scan_metrics`` and ``scan_pictures``.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import math
 import os
@@ -39,6 +40,7 @@ from . import launcher, study
 from .study import Change, RunSpec
 
 kManifest = "scan.json"
+kLockFile = ".scan.lock"
 kFailedMarker = "failed"
 kRetiredDir = "retired"
 kScanTable = "scan"           # the [scan] table of a variant file
@@ -459,6 +461,26 @@ class Manifest:
                             "move it away or use another --out") from None
 
 
+def lock_out_dir(out: str):
+    """Holds DIR/.scan.lock for this process (returns the open file: keep it): one scan at a
+    time writes a directory. ScanError naming the other one's pid."""
+    os.makedirs(out, exist_ok=True)
+    f = open(os.path.join(out, kLockFile), "a+", encoding="utf-8")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        pid = f.read().strip() or "?"
+        f.close()
+        raise ScanError(f"another analysis/scan (pid {pid}) is running in {out}: wait for it, or "
+                        "use another --out (--report-only may run beside it)") from None
+    f.seek(0)
+    f.truncate()
+    f.write(f"{os.getpid()}\n")
+    f.flush()
+    return f
+
+
 def config_path(out: str, run: ScanRun) -> str:
     return os.path.join(out, study.kConfigDir, run.name + ".toml")
 
@@ -508,7 +530,7 @@ def error_line(log_path: str) -> str:
         return ""
     starts = [k for k, ln in enumerate(lines) if ln.startswith("# ")]
     attempt = [ln for ln in lines[starts[-1] + 1 if starts else 0:] if ln.strip()]
-    errors = [ln for ln in attempt if re.search(r"\s(error|critical)\s", ln)]
+    errors = [ln for ln in attempt if re.match(r"^\S+\s+(error|critical)\s", ln)]
     line = (errors or attempt or [""])[-1]
     m = re.match(r"^\S+\s+(?:trace|debug|info|warn|warning|error|critical)\s+(.*)$", line)
     return m.group(1) if m else line
@@ -601,7 +623,7 @@ def total_cost_seconds(runs: Iterable[ScanRun]) -> float:
 
 
 __all__ = [
-    "Failure", "Grid", "Manifest", "ScanError", "ScanResult", "ScanRun", "Variant",
+    "Failure", "Grid", "lock_out_dir", "Manifest", "ScanError", "ScanResult", "ScanRun", "Variant",
     "available_variants", "check_config", "check_names", "engine_defaults", "error_line", "expand", "load_variant",
     "make_grid", "number_list", "parse_change", "prepare", "read_failure", "read_grid_file",
     "record_failure",

@@ -295,7 +295,7 @@ def sort_rows(rows: Sequence[RunMetrics]) -> List[RunMetrics]:
 
 def write_csv(rows: Sequence[RunMetrics], path: str) -> str:
     names = [f.name for f in fields(RunMetrics)]
-    tmp = path + ".tmp"
+    tmp = f"{path}.{os.getpid()}.tmp"
     with open(tmp, "w", encoding="utf-8", newline="") as f:
         w = csv.writer(f)
         w.writerow(names)
@@ -344,7 +344,7 @@ def write_markdown(rows: Sequence[RunMetrics], path: str, header: Sequence[str] 
     if pictures:
         lines += ["", "## Pictures", ""]
         lines += [f"- [{p}]({p})" for p in pictures]
-    tmp = path + ".tmp"
+    tmp = f"{path}.{os.getpid()}.tmp"
     with open(tmp, "w", encoding="utf-8") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(tmp, path)

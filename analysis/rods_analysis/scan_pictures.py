@@ -41,7 +41,7 @@ kWarnColour = "#ffb347"
 
 def _save(fig, path: str) -> str:
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp.png"
+    tmp = f"{path}.{os.getpid()}.tmp.png"  # --report-only may write beside a running scan
     fig.savefig(tmp, dpi=kDpi, facecolor=fig.get_facecolor())
     plt.close(fig)
     os.replace(tmp, path)

@@ -233,6 +233,13 @@ class ManifestTest(unittest.TestCase):
         with self.assertRaisesRegex(scan.ScanError, "does not list"):
             scan.Manifest(self.out).merge([run])
 
+    def test_one_scan_at_a_time_writes_a_directory(self):
+        with scan.lock_out_dir(self.out):
+            with self.assertRaisesRegex(scan.ScanError, rf"another analysis/scan \(pid {os.getpid()}\)"):
+                scan.lock_out_dir(self.out)
+        with scan.lock_out_dir(self.out):  # released with the first
+            pass
+
     def test_a_damaged_manifest_is_named(self):
         write(os.path.join(self.out, scan.kManifest), "{not json")
         with self.assertRaisesRegex(scan.ScanError, "is not a scan manifest"):
@@ -249,7 +256,7 @@ class FailureTest(unittest.TestCase):
         "2026-12-15T18:45:06.000 error simulation stopped: step 2156: overlap 0.205 d exceeds "
         "max_overlap = 0.2 between rods 4 and 5 (delta 0.205); the time step is too large; the "
         "last checkpoint stays valid\n"
-        "2026-12-15T18:45:06.008 info recorded 0 samples\n"
+        "2026-12-15T18:45:06.008 info recorded 0 samples, error count 0\n"
     )
 
     def test_the_error_of_the_last_attempt_is_recorded(self):
