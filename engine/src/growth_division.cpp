@@ -45,9 +45,14 @@ NewbornTraits draw_newborn_traits(const Params& p, std::int64_t id, double birth
 
 namespace {
 
-// Deepest overlap of a rod segment with any of the given segments (0 when none touches).
-double deepest_overlap(const Segment& rod, const std::vector<Segment>& others) {
+// Deepest overlap of a rod segment with any of the given segments or a side wall at
+// x = ±half_width (0 when nothing touches it; the wall overlap is MODEL.md §4's).
+double deepest_overlap(const Segment& rod, const std::vector<Segment>& others, double half_width) {
   double deepest = 0.0;
+  for (double end : {-rod.half_length, rod.half_length}) {
+    const double x = rod.centre.x + end * rod.axis.x;
+    deepest = std::max(deepest, 0.5 - (half_width - std::fabs(x)));
+  }
   for (const Segment& other : others) {
     const double dist2 = closest_points(rod, other).distance2;
     if (dist2 < 1.0) deepest = std::max(deepest, 1.0 - std::sqrt(dist2));
@@ -100,14 +105,15 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
     if (p.division_kick > 0.0) {
       RandomStream kick(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionKick);
       double turn = p.division_kick * (2.0 * kick.uniform() - 1.0);
-      const bool limited = p.division_kick_room < kUnlimitedKickRoom && !touching.empty();
-      const double unturned = limited ? deepest_overlap({centre, u, h}, touching) : 0.0;
+      const bool limited = p.division_kick_room < kUnlimitedKickRoom;
+      const double half_width = 0.5 * p.Lx;
+      const double unturned = limited ? deepest_overlap({centre, u, h}, touching, half_width) : 0.0;
       for (int halving = 0; limited && turn != 0.0; ++halving) {
         const double theta = parent.theta + turn;
         const Vec2 c = turned_centre(centre, r, u, side, offset, h, theta,
                                      p.division_kick_about_inner_cap);
         const Segment turned{c, {std::cos(theta), std::sin(theta)}, h};
-        if (deepest_overlap(turned, touching) <= unturned + p.division_kick_room) break;
+        if (deepest_overlap(turned, touching, half_width) <= unturned + p.division_kick_room) break;
         turn = halving < kKickHalvings ? 0.5 * turn : 0.0;
       }
       d.theta = parent.theta + turn;

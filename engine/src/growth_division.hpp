@@ -28,7 +28,7 @@ NewbornTraits draw_newborn_traits(const Params& params, std::int64_t id, double 
 //
 // With a division kick, `touching` holds the axes of the rods that touch the parent (its sister
 // excluded, since she is made here): a turn that would push a daughter deeper than
-// division_kick_room into any of them than the unturned daughter already is is halved, up to
+// division_kick_room into any of them or a side wall than the unturned daughter already is is halved, up to
 // kKickHalvings times, then dropped, so a daughter only turns where there is room (MODEL.md §2).
 std::array<Rod, 2> divide(const Rod& parent, const Params& params, std::int64_t first_id,
                           double time, const std::vector<Segment>& touching = {});
