@@ -26,8 +26,8 @@ NewbornTraits draw_newborn_traits(const Params& params, std::int64_t id, double 
 // first_id and first_id + 1. Total length, mass and momentum are conserved (with caps included;
 // with caps excluded the tip-to-tip extent is what is conserved, see the .cpp).
 //
-// With a division kick, `touching` holds the axes of the rods that touch the parent (its sister
-// excluded, since she is made here): a turn that would push a daughter deeper than
+// With a division kick, `touching` holds the axes of the rods a turned daughter could reach (her
+// sister excluded, since she is made here): a turn that would push a daughter deeper than
 // division_kick_room into any of them or a side wall than the unturned daughter already is is halved, up to
 // kKickHalvings times, then dropped, so a daughter only turns where there is room (MODEL.md §2).
 std::array<Rod, 2> divide(const Rod& parent, const Params& params, std::int64_t first_id,

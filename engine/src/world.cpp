@@ -283,9 +283,11 @@ struct World::Impl {
     return params.division_kick > 0.0 && params.division_kick_room < kUnlimitedKickRoom;
   }
 
-  // The axes of the rods touching rod i now. Taken from its list but kept only when they touch,
-  // so the set does not depend on the list's history (the lists are supersets of contacts).
-  void touching_segments(std::size_t i, std::vector<Segment>& out) const {
+  // The axes of every rod a turned daughter of rod i could reach: within d + 2h_i of its axis
+  // (a daughter's tip moves by less than her length 2h < 2h_i). Found by a scan of the store, not
+  // from the neighbour lists, so the set does not depend on the lists' history; divisions are
+  // rare (a ln2 N dt per step), so this costs less than a hundredth of the force loop.
+  void reachable_segments(std::size_t i, std::vector<Segment>& out) const {
     const RodStore& r = state.rods;
     const bool caps = params.length_includes_caps;
     auto segment = [&](std::size_t k) {
@@ -294,10 +296,13 @@ struct World::Impl {
     };
     out.clear();
     const Segment own = segment(i);
-    const std::int32_t* partners = neighbours.partners(i);
-    for (std::int32_t k = 0; k < neighbours.partner_count(i); ++k) {
-      const Segment other = segment(static_cast<std::size_t>(partners[k]));
-      if (closest_points(own, other).distance2 < 1.0) out.push_back(other);
+    const double reach = 1.0 + 2.0 * own.half_length;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      if (k == i) continue;
+      const double span = own.half_length + half_length(r.length[k], caps) + reach;
+      if (std::fabs(r.x[k] - own.centre.x) > span || std::fabs(r.z[k] - own.centre.z) > span) continue;
+      const Segment other = segment(k);
+      if (closest_points(own, other).distance2 < reach * reach) out.push_back(other);
     }
   }
 
@@ -317,10 +322,10 @@ struct World::Impl {
     const double t_new = state.time;
     std::vector<Rod> daughters;
     daughters.reserve(2 * dividing.size());
-    std::vector<Segment> touching;
+    std::vector<Segment> touching;  // the rods a kicked daughter could reach
     for (std::size_t i : dividing) {
       events.push_back({r.id[i], r.parent_id[i], r.birth_time[i], RodEvent::kDivided});
-      if (kick_is_limited()) touching_segments(i, touching);
+      if (kick_is_limited()) reachable_segments(i, touching);
       const auto pair = divide(r.get(i), params, state.next_id, t_new, touching);
       state.next_id += 2;
       daughters.push_back(pair[0]);
