@@ -30,6 +30,8 @@ struct Params {
   double growth_rate_cv = 0.1;        // coefficient of variation of a_g [1]
   double division_length_cv = 0.2;    // coefficient of variation of ℓ_m [1]
   double division_kick = 0.0;         // half-width ε of the uniform angular kick at division [rad]
+  double division_kick_tip = 0.0;     // instead: half-width η of the sideways move of a
+                                      // daughter's outer tip (ε = asin(η/2h)) [d]
   bool division_kick_about_inner_cap = false;  // rotate each daughter about its inner cap centre
                                                // (daughters cannot overlap) instead of its centre
   double division_kick_room = 1.0;    // extra overlap a kicked daughter may make with the rods

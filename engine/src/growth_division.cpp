@@ -73,6 +73,14 @@ Vec2 turned_centre(const Vec2& centre, const Vec2& parent_centre, const Vec2& u,
 
 }  // namespace
 
+double division_kick_width(const Params& p, double h) {
+  if (p.division_kick_tip > 0.0) {
+    // The outer tip of a daughter of segment length 2h moves sideways by 2h sin(turn).
+    return std::asin(std::min(1.0, p.division_kick_tip / (2.0 * h)));
+  }
+  return p.division_kick;
+}
+
 std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first_id,
                           double time, const std::vector<Segment>& touching) {
   const bool caps = p.length_includes_caps;
@@ -102,9 +110,10 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
     d.omega = parent.omega;
     d.theta = parent.theta;
     d.length = daughter_length;
-    if (p.division_kick > 0.0) {
+    const double kick_width = division_kick_width(p, h);
+    if (kick_width > 0.0) {
       RandomStream kick(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionKick);
-      double turn = p.division_kick * (2.0 * kick.uniform() - 1.0);
+      double turn = kick_width * (2.0 * kick.uniform() - 1.0);
       const bool limited = p.division_kick_room < kUnlimitedKickRoom;
       const double half_width = 0.5 * p.Lx;
       const double unturned = limited ? deepest_overlap({centre, u, h}, touching, half_width) : 0.0;

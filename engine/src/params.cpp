@@ -33,6 +33,7 @@ const std::vector<Entry>& entries() {
     {{"growth_rate_cv", ParamType::kReal, "1", "coefficient of variation of the growth rate a_g", 0.0, 1.0, false, true, {}}, &Params::growth_rate_cv},
     {{"division_length_cv", ParamType::kReal, "1", "coefficient of variation of the division length ℓ_m", 0.0, 1.0, false, true, {}}, &Params::division_length_cv},
     {{"division_kick", ParamType::kReal, "rad", "half-width of the uniform angular kick given to each daughter", 0.0, 1.5707963267948966, false, true, {}}, &Params::division_kick},
+    {{"division_kick_tip", ParamType::kReal, "d", "instead of division_kick: half-width of the sideways move of each daughter's outer tip, so the turn is asin(tip/(2h)) for a daughter of half-length h (short rods turn more)", 0.0, 10.0, false, true, {}}, &Params::division_kick_tip},
     {{"division_kick_about_inner_cap", ParamType::kBool, "", "the division kick rotates each daughter about its inner cap centre (the daughters keep touching at one point and cannot overlap) instead of about its own centre", 0, 1, false, true, {}}, &Params::division_kick_about_inner_cap},
     {{"division_kick_room", ParamType::kReal, "d", "extra overlap a kicked daughter may make with the rods touching her parent beyond what the unturned daughter has; a turn that exceeds it is halved (4 times at most) or dropped; 1 leaves the kick unlimited", 0.0, 1.0, false, true, {}}, &Params::division_kick_room},
     {{"division_spin", ParamType::kReal, "1/time", "half-width of the uniform angular-velocity kick given to each daughter at division", 0.0, 1e3, false, true, {}}, &Params::division_spin},
@@ -237,6 +238,11 @@ void validate(const Params& p) {
           "parameter 'ell0' = " + format_param_value(p.ell0) +
               " leaves no room for initial rods: need ell0 < Lx/2 = " +
               format_param_value(p.Lx / 2.0) + " (increase Lx or decrease ell0)");
+  require(!(p.division_kick > 0.0 && p.division_kick_tip > 0.0), "division_kick_tip",
+          format_param_value(p.division_kick_tip), "0 when division_kick > 0",
+          "parameters 'division_kick' = " + format_param_value(p.division_kick) +
+              " and 'division_kick_tip' = " + format_param_value(p.division_kick_tip) +
+              " both set the division kick: set one of them to 0");
   require(p.sample_interval >= p.dt, "sample_interval", format_param_value(p.sample_interval),
           ">= dt = " + format_param_value(p.dt),
           "parameter 'sample_interval' = " + format_param_value(p.sample_interval) +

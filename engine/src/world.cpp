@@ -280,7 +280,8 @@ struct World::Impl {
   }
 
   bool kick_is_limited() const {
-    return params.division_kick > 0.0 && params.division_kick_room < kUnlimitedKickRoom;
+    return (params.division_kick > 0.0 || params.division_kick_tip > 0.0) &&
+           params.division_kick_room < kUnlimitedKickRoom;
   }
 
   // The axes of every rod a turned daughter of rod i could reach: within d + 2h_i of its axis
