@@ -174,6 +174,37 @@ TEST(Division, KickOnlyTurnsADaughterWhereThereIsRoom) {
   }
 }
 
+TEST(Division, TipKickMovesEachOuterTipSidewaysByAtMostTheTipWidth) {
+  // division_kick_tip = η turns a daughter of half-length h by at most asin(η/2h) about her
+  // inner cap, so her outer tip moves sideways (perpendicular to the parent's axis) by at most η
+  // and the draws reach close to it; disk-like daughters (2h < η) may turn up to π/2.
+  Params params;
+  params.division_kick_tip = 0.1;
+  params.division_kick_about_inner_cap = true;
+  Rod parent = moving_parent();
+  const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  const Vec2 normal{-u.z, u.x};
+  const Vec2 r{parent.x, parent.z};
+  double widest = 0.0;
+  for (std::int64_t first = 0; first < 2000; first += 2) {
+    const auto kids = divide(parent, params, first, 0.0);
+    for (int k = 0; k < 2; ++k) {
+      const Rod& kid = kids[static_cast<std::size_t>(k)];
+      const double side = k == 0 ? -1.0 : 1.0;
+      const double h = half_length(kid.length, true);
+      EXPECT_LE(std::fabs(kid.theta - parent.theta), std::asin(0.1 / (2 * h)) + 1e-15);
+      const Vec2 tip = Vec2{kid.x, kid.z} + (side * h) * Vec2{std::cos(kid.theta), std::sin(kid.theta)};
+      const double sideways = std::fabs(dot(tip - r, normal));
+      EXPECT_LE(sideways, 0.1 + 1e-12);
+      widest = std::max(widest, sideways);
+    }
+  }
+  EXPECT_GT(widest, 0.099);
+  EXPECT_NEAR(division_kick_width(params, 0.01), 0.5 * std::numbers::pi, 1e-15);
+  params.division_kick = 0.2;
+  EXPECT_THROW(validate(params), ParamError);
+}
+
 TEST(Division, SpinKickIsBoundedKeyedByIdAndLeavesPoseAndMomentum) {
   Params params;
   params.division_spin = 2.0;
