@@ -30,9 +30,9 @@ struct Params {
   double growth_rate_cv = 0.1;        // coefficient of variation of a_g [1]
   double division_length_cv = 0.2;    // coefficient of variation of ℓ_m [1]
   double division_kick = 0.0;         // half-width ε of the uniform angular kick at division [rad]
-  double division_kick_tip = 0.0;     // instead: half-width η of the sideways move of a
-                                      // daughter's outer tip (ε = asin(η/2h)) [d]
-  bool division_kick_about_inner_cap = false;  // rotate each daughter about its inner cap centre
+  double division_kick_tip = 0.1;     // unless division_kick is set: half-width η of the sideways
+                                      // move of a daughter's outer tip (ε = asin(η/2h)) [d]
+  bool division_kick_about_inner_cap = true;   // rotate each daughter about its inner cap centre
                                                // (daughters cannot overlap) instead of its centre
   double division_kick_room = 1.0;    // extra overlap a kicked daughter may make with the rods
                                       // touching her parent; 1 (a full diameter): unlimited [d]
@@ -51,10 +51,12 @@ struct Params {
   double mu = 0.1;                    // Stokes drag per unit mass [1/time]
   bool rotational_drag = true;        // τ = −μ I ω on (true) or off
   MassModel mass_model = MassModel::kLine;
+  bool overdamped = false;            // first-order dynamics v = F/(μ m), ω = τ/(μ I) (MODEL.md §6)
+  double overdamped_mu_floor = 0.01;  // overdamped mobility uses max(μ, this) [1/time]
 
   // Integration (MODEL.md §6).
   double dt = 2e-4;                   // time step [time]
-  double max_overlap = 0.2;           // safety bound on any overlap δ; beyond it the run stops [d]
+  double max_overlap = 0.3;           // safety bound on any overlap δ; beyond it the run stops [d]
   double neighbour_skin = 0.5;        // Verlet-list skin (our choice, see neighbour_list.hpp) [d]
 
   // Initial condition (MODEL.md §7).
@@ -121,6 +123,11 @@ ParamValue get_param(const Params& params, std::string_view name);
 // Sets one field; converts an integer to a real where the field is real; checks the field's own
 // range. Throws ParamError naming the key, the value and the allowed range.
 void set_param(Params& params, std::string_view name, const ParamValue& value);
+
+// The defaults, except that every parameter added after the first release takes the value
+// that reproduces the behaviour from before it existed (the division noise switches: off). A
+// checkpoint that lacks a parameter loads it from here.
+Params params_absent_from_older_files();
 
 // Checks every field and the constraints between fields. Throws ParamError.
 void validate(const Params& params);

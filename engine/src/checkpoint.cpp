@@ -97,8 +97,10 @@ using rods::checkpoint_detail::load_text;
 using rods::checkpoint_detail::save_text;
 
 // Params go by name, from the parameter table, so a parameter added to the table is saved
-// without touching this file, and an older checkpoint that lacks it loads with the default.
-// Every value passes the table's range check on load.
+// without touching this file, and an older checkpoint that lacks it loads with the value that
+// keeps the behaviour of the build that wrote it (params_absent_from_older_files), not with
+// today's default: a restart continues the model it was started with. Every value passes the
+// table's range check on load.
 template <class Archive>
 void save(Archive& ar, const rods::Params& params, unsigned /*version*/) {
   const auto& specs = rods::param_specs();
@@ -120,7 +122,7 @@ void save(Archive& ar, const rods::Params& params, unsigned /*version*/) {
 
 template <class Archive>
 void load(Archive& ar, rods::Params& params, unsigned /*version*/) {
-  params = rods::Params{};
+  params = rods::params_absent_from_older_files();
   std::uint32_t count = 0;
   ar >> count;
   rods::checkpoint_detail::require_bytes(count, 10, "the parameter list");

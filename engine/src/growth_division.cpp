@@ -74,11 +74,10 @@ Vec2 turned_centre(const Vec2& centre, const Vec2& parent_centre, const Vec2& u,
 }  // namespace
 
 double division_kick_width(const Params& p, double h) {
-  if (p.division_kick_tip > 0.0) {
-    // The outer tip of a daughter of segment length 2h moves sideways by 2h sin(turn).
-    return std::asin(std::min(1.0, p.division_kick_tip / (2.0 * h)));
-  }
-  return p.division_kick;
+  if (p.division_kick > 0.0) return p.division_kick;
+  if (!(p.division_kick_tip > 0.0)) return 0.0;
+  // The outer tip of a daughter of segment length 2h moves sideways by 2h sin(turn).
+  return std::asin(std::min(1.0, p.division_kick_tip / (2.0 * h)));
 }
 
 std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first_id,

@@ -33,8 +33,8 @@ NewbornTraits draw_newborn_traits(const Params& params, std::int64_t id, double 
 std::array<Rod, 2> divide(const Rod& parent, const Params& params, std::int64_t first_id,
                           double time, const std::vector<Segment>& touching = {});
 
-// Half-width ε of a daughter's turn at division: division_kick, or, when division_kick_tip η is
-// set, the turn that moves the outer tip of a daughter of half-length h sideways by η,
+// Half-width ε of a daughter's turn at division: division_kick when it is set, else the turn that
+// moves the outer tip of a daughter of half-length h sideways by division_kick_tip η,
 // ε = asin(min(1, η/2h)) (π/2 for disk-like daughters).
 double division_kick_width(const Params& params, double h);
 

@@ -32,8 +32,8 @@ const std::vector<Entry>& entries() {
     {{"ell0", ParamType::kReal, "d", "mean birth length ℓ0 (mean division length 2ℓ0)", 1.0, 1e4, false, true, {}}, &Params::ell0},
     {{"growth_rate_cv", ParamType::kReal, "1", "coefficient of variation of the growth rate a_g", 0.0, 1.0, false, true, {}}, &Params::growth_rate_cv},
     {{"division_length_cv", ParamType::kReal, "1", "coefficient of variation of the division length ℓ_m", 0.0, 1.0, false, true, {}}, &Params::division_length_cv},
-    {{"division_kick", ParamType::kReal, "rad", "half-width of the uniform angular kick given to each daughter", 0.0, 1.5707963267948966, false, true, {}}, &Params::division_kick},
-    {{"division_kick_tip", ParamType::kReal, "d", "instead of division_kick: half-width of the sideways move of each daughter's outer tip, so the turn is asin(tip/(2h)) for a daughter of half-length h (short rods turn more)", 0.0, 10.0, false, true, {}}, &Params::division_kick_tip},
+    {{"division_kick", ParamType::kReal, "rad", "half-width of the uniform angular kick given to each daughter (when > 0 it replaces division_kick_tip)", 0.0, 1.5707963267948966, false, true, {}}, &Params::division_kick},
+    {{"division_kick_tip", ParamType::kReal, "d", "half-width of the sideways move of each daughter's outer tip at division, so the turn is asin(tip/(2h)) for a daughter of half-length h (short rods turn more); used when division_kick is 0", 0.0, 10.0, false, true, {}}, &Params::division_kick_tip},
     {{"division_kick_about_inner_cap", ParamType::kBool, "", "the division kick rotates each daughter about its inner cap centre (the daughters keep touching at one point and cannot overlap) instead of about its own centre", 0, 1, false, true, {}}, &Params::division_kick_about_inner_cap},
     {{"division_kick_room", ParamType::kReal, "d", "extra overlap a kicked daughter may make with the rods touching her parent beyond what the unturned daughter has; a turn that exceeds it is halved (4 times at most) or dropped; 1 leaves the kick unlimited", 0.0, 1.0, false, true, {}}, &Params::division_kick_room},
     {{"division_spin", ParamType::kReal, "1/time", "half-width of the uniform angular-velocity kick given to each daughter at division", 0.0, 1e3, false, true, {}}, &Params::division_spin},
@@ -47,6 +47,8 @@ const std::vector<Entry>& entries() {
     {{"mu", ParamType::kReal, "1/time", "Stokes drag per unit mass", 0.0, 1e4, false, true, {}}, &Params::mu},
     {{"rotational_drag", ParamType::kBool, "", "apply the rotational drag -mu I omega", 0, 1, false, true, {}}, &Params::rotational_drag},
     {{"mass_model", ParamType::kEnum, "", "mass per rod: line (m = l) or volume (m = (pi/4)(l - 1/3))", 0, 1, false, false, {"line", "volume"}}, &Params::mass_model},
+    {{"overdamped", ParamType::kBool, "", "first-order (overdamped) dynamics: v = F/(mu m), omega = tau/(mu I) with the contact and wall forces, explicit Euler; needs dt well below mu m / (1.5 k_n delta^0.5)", 0, 1, false, true, {}}, &Params::overdamped},
+    {{"overdamped_mu_floor", ParamType::kReal, "1/time", "the overdamped mobility uses max(mu, this), so mu = 0 stays finite", 0.0, 1e4, true, true, {}}, &Params::overdamped_mu_floor},
     {{"dt", ParamType::kReal, "time", "integration time step", 0.0, 1e-2, true, true, {}}, &Params::dt},
     {{"max_overlap", ParamType::kReal, "d", "safety bound on any overlap; beyond it the run stops", 0.0, 0.5, true, true, {}}, &Params::max_overlap},
     {{"neighbour_skin", ParamType::kReal, "d", "Verlet-list skin (performance only; results do not depend on it)", 0.0, 10.0, true, true, {}}, &Params::neighbour_skin},
@@ -238,17 +240,21 @@ void validate(const Params& p) {
           "parameter 'ell0' = " + format_param_value(p.ell0) +
               " leaves no room for initial rods: need ell0 < Lx/2 = " +
               format_param_value(p.Lx / 2.0) + " (increase Lx or decrease ell0)");
-  require(!(p.division_kick > 0.0 && p.division_kick_tip > 0.0), "division_kick_tip",
-          format_param_value(p.division_kick_tip), "0 when division_kick > 0",
-          "parameters 'division_kick' = " + format_param_value(p.division_kick) +
-              " and 'division_kick_tip' = " + format_param_value(p.division_kick_tip) +
-              " both set the division kick: set one of them to 0");
   require(p.sample_interval >= p.dt, "sample_interval", format_param_value(p.sample_interval),
           ">= dt = " + format_param_value(p.dt),
           "parameter 'sample_interval' = " + format_param_value(p.sample_interval) +
               " is shorter than the time step dt = " + format_param_value(p.dt));
   // With caps excluded a rod of cylinder length below 0 makes no sense; with caps included the
   // shortest rod is a disk, l = d. Birth lengths are ≥ ℓ_m/2 ≥ d, so ℓ0 ≥ 1 suffices.
+}
+
+Params params_absent_from_older_files() {
+  Params p;
+  p.division_kick_tip = 0.0;
+  p.division_kick_about_inner_cap = false;
+  p.division_kick_room = kUnlimitedKickRoom;
+  p.division_spin = 0.0;
+  return p;
 }
 
 std::vector<std::string> changed_params(const Params& before, const Params& after) {

@@ -91,16 +91,21 @@ struct World::Impl {
     const bool growth_in_contacts = params.growth_velocity_in_contacts;
     refresh_growth_factors();
     bodies.resize(n);
+    // Overdamped (MODEL.md §6): the stored forces are the contact and wall forces only, and the
+    // velocities are F/(μ m), τ/(μ I) with them — explicit Euler; there is nothing to predict,
+    // so the "half kicks" below become 0 and the velocity used by the contacts is this one.
+    const bool overdamped = params.overdamped;
+    const double mobility = overdamped ? 1.0 / std::max(params.mu, params.overdamped_mu_floor) : 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads())
     for (std::size_t i = 0; i < n; ++i) {
       const double mass = rod_mass(r.length[i], params);
       const double inertia = rod_inertia(mass, r.length[i]);
-      const double ax = r.fx[i] / mass;
-      const double az = r.fz[i] / mass;
-      const double aw = r.torque[i] / inertia;
-      const double vx = r.vx[i] + half * ax;
-      const double vz = r.vz[i] + half * az;
-      const double w = r.omega[i] + half * aw;
+      const double ax = overdamped ? 0.0 : r.fx[i] / mass;
+      const double az = overdamped ? 0.0 : r.fz[i] / mass;
+      const double aw = overdamped ? 0.0 : r.torque[i] / inertia;
+      const double vx = overdamped ? mobility * r.fx[i] / mass : r.vx[i] + half * ax;
+      const double vz = overdamped ? mobility * r.fz[i] / mass : r.vz[i] + half * az;
+      const double w = overdamped ? mobility * r.torque[i] / inertia : r.omega[i] + half * aw;
       r.vx[i] = vx;
       r.vz[i] = vz;
       r.omega[i] = w;
@@ -131,8 +136,13 @@ struct World::Impl {
     const double half_width = 0.5 * params.Lx;
     const double mu = params.mu;
     const bool rotational_drag = params.rotational_drag;
-    const ContactLaw rod_law{params.k_n, params.gamma_n, params.gamma_t, params.nu_cc, params.alpha};
-    const ContactLaw wall_law{params.k_n, params.gamma_n, params.gamma_t, params.nu_cw, params.alpha};
+    const bool overdamped = params.overdamped;
+    // Overdamped, the normal damping is left out: with velocities F/(μ m) of the previous
+    // evaluation it would feed each contact force back with a gain 2γ_n δ^{1/2}/μ ≫ 1 and
+    // diverge; the substrate drag is the dissipation (MODEL.md §6).
+    const double gamma_n = params.overdamped ? 0.0 : params.gamma_n;
+    const ContactLaw rod_law{params.k_n, gamma_n, params.gamma_t, params.nu_cc, params.alpha};
+    const ContactLaw wall_law{params.k_n, gamma_n, params.gamma_t, params.nu_cw, params.alpha};
     if (record_virial) virial.resize(n);
     double max_overlap = 0.0;
     std::int64_t crossings = 0;
@@ -204,14 +214,17 @@ struct World::Impl {
         wall_fx += w.force.x;
         max_overlap = std::max(max_overlap, w.overlap);
       }
-      // Drag F = −μ m v, τ = −μ I ω at the predicted velocities (MODEL.md §5).
+      // Drag F = −μ m v, τ = −μ I ω at the predicted velocities (MODEL.md §5); overdamped, the
+      // drag is the mobility of the next drift instead.
       const double inertia = rod_inertia(bi.mass, r.length[i]);
-      force = force + (-mu * bi.mass) * Vec2{bi.vx, bi.vz};
-      if (rotational_drag) torque += -mu * inertia * bi.omega;
+      if (!overdamped) {
+        force = force + (-mu * bi.mass) * Vec2{bi.vx, bi.vz};
+        if (rotational_drag) torque += -mu * inertia * bi.omega;
+      }
       r.fx[i] = force.x;
       r.fz[i] = force.z;
       r.torque[i] = torque;
-      if (kick) {
+      if (kick && !overdamped) {
         r.vx[i] += half * force.x / bi.mass;
         r.vz[i] += half * force.z / bi.mass;
         r.omega[i] += half * torque / inertia;

@@ -433,6 +433,12 @@ TEST(CheckpointFixture, Version1StillLoadsWithItsHash) {
   EXPECT_EQ(ckpt.params.Lz, 20.0);
   EXPECT_EQ(ckpt.params.mu, 0.3);  // changed at t = 2 by --set 2:mu=0.3
   EXPECT_TRUE(ckpt.extensions.count("batch.schedule"));
+  // Written before the division-noise switches existed: it continues without division noise,
+  // whatever today's defaults are (a restart continues the model it was started with).
+  EXPECT_EQ(ckpt.params.division_kick_tip, 0.0);
+  EXPECT_FALSE(ckpt.params.division_kick_about_inner_cap);
+  EXPECT_EQ(ckpt.params.division_kick_room, kUnlimitedKickRoom);
+  EXPECT_EQ(ckpt.params.division_spin, 0.0);
   // And it is a state the engine accepts and runs on.
   World world(ckpt.params, std::move(ckpt.state));
   world.run_steps(100);

@@ -14,6 +14,13 @@
 namespace rods {
 namespace {
 
+// The noise-free division rule (the default has a division kick).
+Params noise_free() {
+  Params p;
+  p.division_kick_tip = 0.0;
+  return p;
+}
+
 Rod moving_parent() {
   Rod p;
   p.id = 7;
@@ -33,7 +40,7 @@ Rod moving_parent() {
 }
 
 TEST(Division, DaughtersTileTheParentAndConserveLengthMassMomentum) {
-  const Params params;
+  const Params params = noise_free();
   const Rod parent = moving_parent();
   const auto kids = divide(parent, params, 100, 3.5);
   const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
@@ -71,7 +78,7 @@ TEST(Division, DaughtersTileTheParentAndConserveLengthMassMomentum) {
 }
 
 TEST(Division, DaughtersTouchButDoNotOverlap) {
-  const Params params;
+  const Params params = noise_free();
   const auto kids = divide(moving_parent(), params, 0, 0.0);
   auto seg = [&](const Rod& r) {
     return Segment{{r.x, r.z}, {std::cos(r.theta), std::sin(r.theta)}, half_length(r.length, true)};
@@ -80,7 +87,7 @@ TEST(Division, DaughtersTouchButDoNotOverlap) {
 }
 
 TEST(Division, CapsExcludedConventionTilesTipToTip) {
-  Params params;
+  Params params = noise_free();
   params.length_includes_caps = false;
   Rod parent = moving_parent();
   const auto kids = divide(parent, params, 0, 0.0);
@@ -90,7 +97,8 @@ TEST(Division, CapsExcludedConventionTilesTipToTip) {
 }
 
 TEST(Division, KickIsBoundedAndKeyedByDaughterId) {
-  Params params;
+  Params params = noise_free();
+  params.division_kick_about_inner_cap = false;
   params.division_kick = 0.05;
   const Rod parent = moving_parent();
   const auto a = divide(parent, params, 40, 0.0);
@@ -100,11 +108,25 @@ TEST(Division, KickIsBoundedAndKeyedByDaughterId) {
   for (const Rod& k : a) EXPECT_LE(std::fabs(k.theta - parent.theta), 0.05);
 }
 
+TEST(Division, DefaultKickKeepsTheSistersTouchingAndTurnsShortRodsMore) {
+  // The default division noise (docs/MODEL.md §2): a tip kick about the inner caps.
+  const Params params;
+  EXPECT_GT(params.division_kick_tip, 0.0);
+  EXPECT_TRUE(params.division_kick_about_inner_cap);
+  EXPECT_GT(division_kick_width(params, 0.5), division_kick_width(params, 1.5));
+  const auto kids = divide(moving_parent(), params, 10, 0.0);
+  auto seg = [&](const Rod& r) {
+    return Segment{{r.x, r.z}, {std::cos(r.theta), std::sin(r.theta)}, half_length(r.length, true)};
+  };
+  EXPECT_NE(kids[0].theta, kids[1].theta);
+  EXPECT_NEAR(std::sqrt(closest_points(seg(kids[0]), seg(kids[1])).distance2), 1.0, 1e-12);
+}
+
 TEST(Division, KickAboutInnerCapsKeepsTheDaughtersTouchingWithoutOverlap) {
   // Turning each daughter about its inner cap centre (±d/2 from the parent's centre on its
   // axis) leaves those centres in place: the daughters touch at exactly one point for any pair
   // of turns below π/2, whatever the kick, and their outer tips swing by 2h sin(turn).
-  Params params;
+  Params params = noise_free();
   params.division_kick = 1.2;
   params.division_kick_about_inner_cap = true;
   const Rod parent = moving_parent();
@@ -134,9 +156,8 @@ TEST(Division, KickOnlyTurnsADaughterWhereThereIsRoom) {
   // turn pushes a daughter's outer end into a neighbour, so with no room the turns are dropped
   // and the daughters stay collinear; with room to spare the turns are the unlimited draws; with
   // a free neighbourhood (nothing touching) the limit has nothing to act on.
-  Params params;
+  Params params = noise_free();
   params.division_kick = 0.2;
-  params.division_kick_about_inner_cap = true;
   Rod parent = moving_parent();
   parent.theta = 0.5 * std::numbers::pi;
   parent.x = 0.0;
@@ -178,9 +199,8 @@ TEST(Division, TipKickMovesEachOuterTipSidewaysByAtMostTheTipWidth) {
   // division_kick_tip = η turns a daughter of half-length h by at most asin(η/2h) about her
   // inner cap, so her outer tip moves sideways (perpendicular to the parent's axis) by at most η
   // and the draws reach close to it; disk-like daughters (2h < η) may turn up to π/2.
-  Params params;
+  Params params = noise_free();
   params.division_kick_tip = 0.1;
-  params.division_kick_about_inner_cap = true;
   Rod parent = moving_parent();
   const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
   const Vec2 normal{-u.z, u.x};
@@ -201,15 +221,16 @@ TEST(Division, TipKickMovesEachOuterTipSidewaysByAtMostTheTipWidth) {
   }
   EXPECT_GT(widest, 0.099);
   EXPECT_NEAR(division_kick_width(params, 0.01), 0.5 * std::numbers::pi, 1e-15);
-  params.division_kick = 0.2;
-  EXPECT_THROW(validate(params), ParamError);
+  params.division_kick = 0.2;  // a fixed angle, when set, replaces the tip kick
+  EXPECT_EQ(division_kick_width(params, 0.01), 0.2);
+  EXPECT_EQ(division_kick_width(params, 3.0), 0.2);
 }
 
 TEST(Division, SpinKickIsBoundedKeyedByIdAndLeavesPoseAndMomentum) {
-  Params params;
+  Params params = noise_free();
   params.division_spin = 2.0;
   const Rod parent = moving_parent();
-  const auto plain = divide(parent, Params{}, 40, 0.0);
+  const auto plain = divide(parent, noise_free(), 40, 0.0);
   const auto a = divide(parent, params, 40, 0.0);
   const auto b = divide(parent, params, 40, 0.0);
   double spread = 0.0;

@@ -38,6 +38,7 @@ inline Params open_space(double width = 1000.0, double length = 1000.0) {
   p.Lz = length;
   p.growth_rate_cv = 0.0;
   p.division_length_cv = 0.0;
+  p.division_kick_tip = 0.0;
   return p;
 }
 
