@@ -13,6 +13,8 @@
 #include "batch_runner.hpp"
 #include "data_dir.hpp"
 #include "exit_codes.hpp"
+#include "fresh_world.hpp"
+#include "record_segment.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/recorder.hpp"
 #include "rods/world.hpp"
@@ -139,10 +141,6 @@ Start resolve_start(const BatchCommand& c, DataDir* dir) {
 // A new segment of the run's HDF5 record, taking up the cadences where the checkpoint left them.
 std::unique_ptr<Recorder> open_record(const BatchCommand& c, const DataDir& dir, const Start& start,
                                       const World& world) {
-  RecorderOptions options;
-  options.dir = dir.path();
-  options.restart_from = start.source;
-  options.flush_every_s = c.record_flush_every_s;
   std::string cursor;
   if (start.checkpoint) {
     if (auto it = start.checkpoint->extensions.find(kRecorderExtension);
@@ -150,19 +148,11 @@ std::unique_ptr<Recorder> open_record(const BatchCommand& c, const DataDir& dir,
       cursor = it->second;
     }
   }
-  std::unique_ptr<Recorder> recorder;
   try {
-    recorder = std::make_unique<Recorder>(options, world, cursor);
+    return open_record_segment(dir.path(), start.source, c.record_flush_every_s, world, cursor);
   } catch (const RecorderError& err) {
     throw Fail{kExitCantCreate, err.what()};
   }
-  for (const std::string& path : recorder->recovered()) {
-    spdlog::warn("{} was left open by a killed writer: marked closed (the reader keeps its rows up "
-                 "to the step the next segment starts from)", path);
-  }
-  spdlog::info("recording to {} (segment {}, from step {})", recorder->path(), recorder->segment(),
-               world.state().step);
-  return recorder;
 }
 
 int run(const BatchCommand& c, std::ostream& out) {
@@ -180,6 +170,8 @@ int run(const BatchCommand& c, std::ostream& out) {
   Schedule schedule;
   try {
     schedule = make_schedule(c.set);
+  } catch (const ParamError& err) {
+    throw Fail{kExitConfig, err.what()};
   } catch (const std::invalid_argument& err) {
     throw Fail{kExitUsage, err.what()};
   }
@@ -217,15 +209,21 @@ int run(const BatchCommand& c, std::ostream& out) {
       if (c.threads > 0) set_param(params, "threads", ParamValue{c.threads});
       else if (run_toml && !c.config_path.empty()) params.threads = config.threads;
       validate(params);
+      world.emplace(fresh_world(params));
     } catch (const ParamError& err) {
       throw Fail{kExitConfig, std::string("config: ") + err.what()};
     }
     if (dir && !run_toml) dir->write_run_params(params, "resolved parameters of the run started in this directory");
-    world.emplace(params);
     spdlog::info("{} rods, seed {}, dt {}, {} thread(s); running to t = {}",
                  world->state().rods.size(), params.seed, params.dt, params.threads, c.until);
   } else {
     Checkpoint& ckpt = *start.checkpoint;
+    // A run never goes backwards: an --until before its time is a mistake in the command line.
+    if (c.until + 0.5 * ckpt.params.dt < ckpt.state.time) {
+      throw Fail{kExitUsage, fmt::format("--until {} lies before the run's current time t = {:.6g} ({}); "
+                                         "give a later --until to continue it, or another --data-dir "
+                                         "for a new run", c.until, ckpt.state.time, start.source)};
+    }
     if (start.info.build_id != RODS_BUILD_ID) {
       spdlog::warn("{} was written by build {}; this is {}: the continuation is bit-exact only with "
                    "the same build", start.source, start.info.build_id, RODS_BUILD_ID);

@@ -10,12 +10,17 @@
 #include <optional>
 
 #include "checkpoint_writer.hpp"
+#include "cli_numbers.hpp"
 #include "data_dir.hpp"
 #include "endpoint.hpp"
+#include "fresh_world.hpp"
 #include "exit_codes.hpp"
 #include "journal.hpp"
+#include "listener.hpp"
 #include "param_json.hpp"
+#include "record_segment.hpp"
 #include "request_handler.hpp"
+#include "sample_json.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/recorder.hpp"
 #include "rods/world.hpp"
@@ -136,8 +141,12 @@ Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
       spdlog::info("no checkpoint in {} yet: starting its run from t = 0 again", dir.path());
     }
     apply_threads(params, c, config);
+    try {
+      start.world.emplace(fresh_world(params));
+    } catch (const ParamError& err) {
+      throw Fail{kExitConfig, std::string("config: ") + err.what()};
+    }
     if (!run_toml) dir.write_run_params(params, "resolved parameters of the run started in this directory");
-    start.world.emplace(params);
     return start;
   }
 
@@ -176,6 +185,13 @@ Start resolve_start(const BatchCommand& c, DataDir& dir, const Params& config) {
       throw Fail{kExitDataError, "checkpoint '" + start.source + "': " + err.what()};
     }
   }
+  if (auto it = ckpt->extensions.find(kDaemonSampleExtension); it != ckpt->extensions.end()) {
+    try {
+      start.daemon.sample = std::make_shared<const Observables>(sample_from_json(Json::parse(it->second)));
+    } catch (const std::exception& err) {  // only status is poorer for it until the next sample
+      spdlog::warn("{}: {}; status shows no sample until the first one", start.source, err.what());
+    }
+  }
   if (!run_toml) {
     dir.write_run_params(params, "parameters at the restart from " + start.source + " (step " +
                                      std::to_string(ckpt->state.step) + ")");
@@ -200,7 +216,6 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
                            "--at-time T` or `rodctl cycle`"};
   }
   if (d.port < 0 || d.port > 65535) throw Fail{kExitUsage, "--port must be in [0, 65535]"};
-  const bool auth = !is_loopback_address(d.bind);
   const Params config = load_config(c.config_path);
 
   std::unique_ptr<DataDir> dir;
@@ -209,6 +224,16 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   } catch (const DataDirError& err) {
     throw Fail{err.exit_code(), err.what()};
   }
+  // Listen before the run is set up: a start that cannot listen writes nothing into DIR.
+  asio::io_context io;
+  std::optional<asio::ip::tcp::acceptor> acceptor;
+  try {
+    acceptor.emplace(listen_on(io, d.bind, static_cast<unsigned short>(d.port)));
+  } catch (const std::exception& err) {
+    throw Fail{kExitUnavailable, "cannot listen on " + d.bind + ":" + std::to_string(d.port) + ": " +
+                                     err.what() + "; choose another --bind or --port (0 picks a free one)"};
+  }
+  const bool auth = !acceptor->local_endpoint().address().is_loopback();
   Start start;
   try {
     start = resolve_start(c, *dir, config);
@@ -274,18 +299,10 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   // The HDF5 record: a new segment from this boundary (rods/recorder.hpp).
   std::unique_ptr<Recorder> recorder;
   try {
-    RecorderOptions record;
-    record.dir = dir->path();
-    record.restart_from = start.source;
-    record.flush_every_s = c.record_flush_every_s;
-    recorder = std::make_unique<Recorder>(record, world, start.recorder_cursor);
+    recorder = open_record_segment(dir->path(), start.source, c.record_flush_every_s, world, start.recorder_cursor);
   } catch (const RecorderError& err) {
     throw Fail{kExitCantCreate, err.what()};
   }
-  for (const std::string& path : recorder->recovered()) {
-    spdlog::warn("{} was left open by a killed writer: marked closed", path);
-  }
-  spdlog::info("recording to {} (segment {})", recorder->path(), recorder->segment());
 
   CheckpointWriter writer(dir->checkpoints());
   SimRunner runner(std::move(world), ro, &writer, journal.get(), std::move(start.daemon));
@@ -309,20 +326,15 @@ int serve(const BatchCommand& c, const DaemonOptions& d) {
   SessionLimits limits;
   limits.idle_timeout_s = d.idle_timeout_s;
   limits.write_timeout_s = d.write_timeout_s;
-  asio::io_context io;
-  std::unique_ptr<TcpServer> server;
-  try {
-    server = std::make_unique<TcpServer>(io, handler, d.bind, static_cast<unsigned short>(d.port),
-                                         d.max_clients, limits);
-  } catch (const std::exception& err) {
-    throw Fail{kExitUnavailable, "cannot listen on " + d.bind + ":" + std::to_string(d.port) + ": " +
-                                     err.what() + "; choose another --port (0 picks a free one)"};
-  }
+  limits.auth_timeout_s = d.auth_timeout_s;
+  auto server = std::make_unique<TcpServer>(io, handler, std::move(*acceptor), d.max_clients, limits,
+                                            d.max_unauthenticated);
   runner.on_publish([&server](const std::shared_ptr<const Snapshot>& s) { server->publish(s); });
   runner.on_exit([&server] { server->shut_down(); });
 
   std::signal(SIGPIPE, SIG_IGN);
   install_signal_handlers();
+  for (const std::string& path : endpoint_file_paths(dir->path())) remove_on_abort(path);
   server->start();
   std::string endpoint_path;
   try {
@@ -370,12 +382,20 @@ void add_daemon_options(CLI::App& app, DaemonOptions& d) {
   app.add_flag("--paused", d.start_paused, "daemon: start paused (a restart keeps the run's own state)");
   app.add_option("--idle-timeout", d.idle_timeout_s, "daemon: seconds after which a silent client is closed")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(rods::cli::positive_decimal());
   app.add_option("--write-timeout", d.write_timeout_s,
                  "daemon: seconds a reply may take to reach a client before it is disconnected")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(rods::cli::positive_decimal());
   app.add_option("--max-clients", d.max_clients, "daemon: most simultaneous connections")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--auth-timeout", d.auth_timeout_s,
+                 "daemon, off loopback: seconds a new connection has to send auth")
+      ->capture_default_str()
+      ->check(rods::cli::positive_decimal());
+  app.add_option("--max-unauthenticated", d.max_unauthenticated,
+                 "daemon, off loopback: most connections waiting to authenticate at once")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
   app.add_option("--replay", d.replay,

@@ -6,8 +6,6 @@
 #include <sys/un.h>
 #include <unistd.h>
 
-#include <boost/asio/ip/address.hpp>
-
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -32,6 +30,11 @@ void write_atomically(const std::string& path, const std::string& text) {
 
 }  // namespace
 
+std::array<std::string, 2> endpoint_file_paths(const std::string& data_dir) {
+  // endpoint.json first: whoever waits for rodd.endpoint then finds both.
+  return {data_dir + "/endpoint.json", data_dir + "/rodd.endpoint"};
+}
+
 std::string write_endpoint_files(const std::string& data_dir, const Endpoint& e) {
   const proto::Json j = {{"host", e.host},
                          {"port", e.port},
@@ -40,17 +43,14 @@ std::string write_endpoint_files(const std::string& data_dir, const Endpoint& e)
                          {"build", RODS_BUILD_ID},
                          {"auth", e.auth}};
   const std::string text = j.dump() + "\n";
-  const std::string path = data_dir + "/rodd.endpoint";
-  // endpoint.json first: whoever waits for rodd.endpoint then finds both.
-  write_atomically(data_dir + "/endpoint.json", text);
-  write_atomically(path, text);
-  return path;
+  const auto paths = endpoint_file_paths(data_dir);
+  for (const std::string& path : paths) write_atomically(path, text);
+  return paths.back();
 }
 
 void remove_endpoint_files(const std::string& data_dir) {
   std::error_code ec;
-  std::filesystem::remove(data_dir + "/rodd.endpoint", ec);
-  std::filesystem::remove(data_dir + "/endpoint.json", ec);
+  for (const std::string& path : endpoint_file_paths(data_dir)) std::filesystem::remove(path, ec);
 }
 
 std::string create_token_file(const std::string& data_dir) {
@@ -68,25 +68,12 @@ std::string create_token_file(const std::string& data_dir) {
     token += kHex[b & 15];
   }
   const std::string path = data_dir + "/token";
-  const std::string tmp = data_dir + "/.token.tmp";
-  const int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  if (out < 0) throw std::runtime_error("cannot create '" + tmp + "': " + std::strerror(errno));
-  ::fchmod(out, 0600);  // whatever the umask
-  const std::string line = token + "\n";
-  const bool ok = ::write(out, line.data(), line.size()) == static_cast<ssize_t>(line.size()) &&
-                  ::fsync(out) == 0;
-  ::close(out);
-  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot write the token file '" + path + "': " + std::strerror(errno));
+  try {
+    write_file_atomically(path, token + "\n", {}, 0600);
+  } catch (const CheckpointWriteError& err) {
+    throw std::runtime_error("cannot write the token file '" + path + "': " + err.what());
   }
   return token;
-}
-
-bool is_loopback_address(const std::string& host) {
-  if (host == "localhost") return true;
-  boost::system::error_code ec;
-  const auto address = boost::asio::ip::make_address(host, ec);
-  return !ec && address.is_loopback();
 }
 
 bool notify_systemd(const std::string& state) {

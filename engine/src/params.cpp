@@ -3,9 +3,12 @@
 // the documentation are all driven.
 #include "rods/params.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <numbers>
+
+#include "rods/nearest_name.hpp"
 
 namespace rods {
 namespace {
@@ -71,19 +74,25 @@ const Entry& entry_or_throw(std::string_view name) {
     if (e.spec.name == name) return e;
   }
   std::string known;
+  std::vector<std::string_view> names;
   for (const Entry& e : entries()) {
     if (!known.empty()) known += ", ";
     known += e.spec.name;
+    names.push_back(e.spec.name);
   }
+  const auto nearest = nearest_name(name, names);
   throw ParamError(std::string(name), "", known,
-                   "unknown parameter '" + std::string(name) + "'; known parameters: " + known);
+                   "unknown parameter '" + std::string(name) + "'" +
+                       (nearest ? " (did you mean '" + *nearest + "'?)" : "") + "; known parameters: " + known);
 }
 
+// The shortest text that reads back as the same double (0.1, not 0.10000000000000001): plain
+// digits while they stay short (100000, 0.0002), else with an exponent (1e+12, 9.2e+18).
 std::string number_text(double x) {
-  std::ostringstream out;
-  out.precision(17);
-  out << x;
-  return out.str();
+  char text[400];
+  std::to_chars_result r = std::to_chars(text, text + sizeof text, x, std::chars_format::fixed);
+  if (r.ec != std::errc() || r.ptr - text > 12) r = std::to_chars(text, text + sizeof text, x);
+  return r.ec == std::errc() ? std::string(text, r.ptr) : "?";
 }
 
 const char* type_name(ParamType type) {
@@ -240,6 +249,19 @@ void validate(const Params& p) {
           "parameter 'ell0' = " + format_param_value(p.ell0) +
               " leaves no room for initial rods: need ell0 < Lx/2 = " +
               format_param_value(p.Lx / 2.0) + " (increase Lx or decrease ell0)");
+  // N0 disjoint capsules of length ≥ ℓ0 must fit where the initial ones can lie: centres in
+  // |x| < Lx/2 − ℓ0, |z| < Lz/4, each capsule within its longest half-extent of its centre. More
+  // than this area holds is impossible (random placement gives up well before it, caught at start).
+  const double cylinder_min = p.length_includes_caps ? p.ell0 - 1.0 : p.ell0;
+  const double half_extent_max = p.length_includes_caps ? p.ell0 : p.ell0 + 0.5;
+  const double reach_area = (p.Lx - 2.0 * p.ell0 + 2.0 * half_extent_max) * (0.5 * p.Lz + 2.0 * half_extent_max);
+  const double capacity = std::floor(reach_area / (cylinder_min + 0.25 * std::numbers::pi));
+  require(static_cast<double>(p.N0) <= capacity, "N0", format_param_value(p.N0),
+          "<= " + number_text(capacity),
+          "parameter 'N0' = " + format_param_value(p.N0) + " rods cannot fit in the initial band of a " +
+              number_text(p.Lx) + " x " + number_text(p.Lz) + " channel with ell0 = " +
+              number_text(p.ell0) + ": at most " + number_text(capacity) +
+              " could (decrease N0 or ell0, or enlarge the channel)");
   require(p.sample_interval >= p.dt, "sample_interval", format_param_value(p.sample_interval),
           ">= dt = " + format_param_value(p.dt),
           "parameter 'sample_interval' = " + format_param_value(p.sample_interval) +
