@@ -139,7 +139,7 @@ const char* SimRunner::state_name() const {
 
 double SimRunner::time_of_boundary(std::int64_t step) const {
   const WorldState& s = world_.state();
-  return s.time_origin + static_cast<double>(step - s.time_origin_step) * world_.params().dt;
+  return s.time_at(step, world_.params().dt);
 }
 
 Json SimRunner::stamp(Json result) const {

@@ -30,6 +30,11 @@ struct WorldState {
   double sample_origin = 0.0;
   std::int64_t next_sample_index = 0;
 
+  // The time of step boundary k: the single formula every caller uses.
+  double time_at(std::int64_t k, double dt) const {
+    return time_origin + static_cast<double>(k - time_origin_step) * dt;
+  }
+
   double next_sample_time(double sample_interval) const {
     return sample_origin + static_cast<double>(next_sample_index) * sample_interval;
   }

@@ -22,6 +22,38 @@ std::int64_t steps_between(double from, double to, double dt) {
   return static_cast<std::int64_t>(std::llround((to - from) / dt));
 }
 
+// The contact laws of one step (MODEL.md §3–4), built once from the parameters. Overdamped, the
+// normal damping is left out: with velocities F/(μ m) of the previous evaluation it would feed
+// each contact force back with a gain 2γ_n δ^{1/2}/μ ≫ 1 and diverge; the substrate drag is the
+// dissipation (MODEL.md §6).
+struct ContactLaws {
+  ContactLaw rod;
+  ContactLaw wall;
+};
+
+ContactLaws contact_laws(const Params& p) {
+  const double gamma_n = p.overdamped ? 0.0 : p.gamma_n;
+  return {{p.k_n, gamma_n, p.gamma_t, p.nu_cc, p.alpha}, {p.k_n, gamma_n, p.gamma_t, p.nu_cw, p.alpha}};
+}
+
+// Adds the wall time of its scope to one phase of the step's timings.
+class PhaseTimer {
+ public:
+  PhaseTimer(PhaseTimings& timings, PhaseTimings::Phase phase)
+      : timings_(timings), phase_(phase), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() {
+    timings_.seconds[phase_] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  PhaseTimings& timings_;
+  PhaseTimings::Phase phase_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 // How many rods ahead the force loop prefetches partner data; ~4 covers a memory latency of
 // ~100 ns at ~30 ns of work per contact.
 constexpr std::size_t kPrefetchAhead = 4;
@@ -53,10 +85,7 @@ struct World::Impl {
 
   int threads() const { return static_cast<int>(params.threads); }
 
-  void refresh_time() {
-    state.time = state.time_origin +
-                 static_cast<double>(state.step - state.time_origin_step) * params.dt;
-  }
+  void refresh_time() { state.time = state.time_at(state.step, params.dt); }
 
   // Hot copy of the state itself (velocities as stored), for the initial neighbour build.
   void fill_bodies_at_rest_state() {
@@ -129,7 +158,7 @@ struct World::Impl {
 
   // Phase 3: each pair evaluated once, lower id first (so the force is bitwise antisymmetric);
   // then every rod sums its own contacts in ascending partner id; walls; drag; second kick.
-  void forces_and_kick(bool record_virial, bool kick = true) {
+  void forces_and_kick(const ContactLaws& laws, bool record_virial, bool kick = true) {
     RodStore& r = state.rods;
     const std::size_t n = r.size();
     const double half = 0.5 * params.dt;
@@ -137,12 +166,8 @@ struct World::Impl {
     const double mu = params.mu;
     const bool rotational_drag = params.rotational_drag;
     const bool overdamped = params.overdamped;
-    // Overdamped, the normal damping is left out: with velocities F/(μ m) of the previous
-    // evaluation it would feed each contact force back with a gain 2γ_n δ^{1/2}/μ ≫ 1 and
-    // diverge; the substrate drag is the dissipation (MODEL.md §6).
-    const double gamma_n = params.overdamped ? 0.0 : params.gamma_n;
-    const ContactLaw rod_law{params.k_n, gamma_n, params.gamma_t, params.nu_cc, params.alpha};
-    const ContactLaw wall_law{params.k_n, gamma_n, params.gamma_t, params.nu_cw, params.alpha};
+    const ContactLaw& rod_law = laws.rod;
+    const ContactLaw& wall_law = laws.wall;
     if (record_virial) virial.resize(n);
     double max_overlap = 0.0;
     std::int64_t crossings = 0;
@@ -265,7 +290,7 @@ struct World::Impl {
     } else {
       msg << "overlap " << latest_max_overlap << " d exceeds max_overlap = " << params.max_overlap
           << " between";
-      const ContactLaw law{params.k_n, params.gamma_n, params.gamma_t, params.nu_cc, params.alpha};
+      const ContactLaw law = contact_laws(params).rod;
       int listed = 0;
       for (std::size_t i = 0; i < r.size() && listed < 4; ++i) {
         for (std::int32_t k = 0; k < neighbours.partner_count(i); ++k) {
@@ -410,45 +435,38 @@ struct World::Impl {
     neighbours.remap(new_index, first, second, r.size());
   }
 
+  // Phase 5: the observables of MODEL.md §8 on the sampling interval.
+  void sample_observables() {
+    accumulate_stress(params, virial, latest);
+    latest.max_overlap = latest_max_overlap;
+    compute_state_observables(params, state, latest);
+    state.next_sample_index += 1;
+  }
+
+  // One step of MODEL.md §6: the phase list, each phase timed.
   void step() {
     if (failed) throw SimulationError("the run stopped at an earlier error: " + failure);
-    using clock = std::chrono::steady_clock;
-    auto seconds = [](clock::time_point a, clock::time_point b) {
-      return std::chrono::duration<double>(b - a).count();
-    };
-    const double t_after = state.time_origin +
-        static_cast<double>(state.step + 1 - state.time_origin_step) * params.dt;
+    const double t_after = state.time_at(state.step + 1, params.dt);
     const bool sample = t_after + 0.5 * params.dt >= state.next_sample_time(params.sample_interval);
     const std::size_t n_before = state.rods.size();
+    const ContactLaws laws = contact_laws(params);
     events.clear();
-
-    const auto t0 = clock::now();
-    kick_drift_grow();
-    const auto t1 = clock::now();
-    timings.neighbour_rebuilds +=
-        static_cast<std::int64_t>(neighbours.update(bodies, params.neighbour_skin, threads()));
-    const auto t2 = clock::now();
-    forces_and_kick(sample);
-    const auto t3 = clock::now();
+    { PhaseTimer timer(timings, PhaseTimings::kKickDrift); kick_drift_grow(); }
+    { PhaseTimer timer(timings, PhaseTimings::kNeighbours); update_neighbours(); }
+    { PhaseTimer timer(timings, PhaseTimings::kForces); forces_and_kick(laws, sample); }
     state.step += 1;
     refresh_time();
-    divide_and_remove();
-    const auto t4 = clock::now();
+    { PhaseTimer timer(timings, PhaseTimings::kDivisionOutflow); divide_and_remove(); }
     sampled = sample;
-    if (sample) {
-      accumulate_stress(params, virial, latest);
-      latest.max_overlap = latest_max_overlap;
-      compute_state_observables(params, state, latest);
-      state.next_sample_index += 1;
-    }
-    const auto t5 = clock::now();
-    timings.seconds[PhaseTimings::kKickDrift] += seconds(t0, t1);
-    timings.seconds[PhaseTimings::kNeighbours] += seconds(t1, t2);
-    timings.seconds[PhaseTimings::kForces] += seconds(t2, t3);
-    timings.seconds[PhaseTimings::kDivisionOutflow] += seconds(t3, t4);
-    timings.seconds[PhaseTimings::kObservables] += seconds(t4, t5);
+    if (sample) { PhaseTimer timer(timings, PhaseTimings::kObservables); sample_observables(); }
     timings.steps += 1;
     timings.rod_steps += static_cast<std::int64_t>(n_before);
+  }
+
+  // Phase 2: the Verlet lists, rebuilt per rod where its motion bound reached skin/2.
+  void update_neighbours() {
+    timings.neighbour_rebuilds +=
+        static_cast<std::int64_t>(neighbours.update(bodies, params.neighbour_skin, threads()));
   }
 };
 
@@ -469,7 +487,7 @@ void World::run_until(double t_end) {
 
 void World::evaluate_forces() {
   impl_->fill_bodies_at_rest_state();
-  impl_->forces_and_kick(/*record_virial=*/false, /*kick=*/false);
+  impl_->forces_and_kick(contact_laws(impl_->params), /*record_virial=*/false, /*kick=*/false);
 }
 
 const Params& World::params() const { return impl_->params; }
