@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The runs of issue 10's "What was measured" table, on the old model, with the scan tool: each
-# line below is one row (variant, ℓ0, μ, end time). Resumable: run it again to continue; the
-# table is OUT/scan.md. About 2 core-hours; ./issue10-old-table.sh OUT [--jobs N].
+# The runs of issue 10's "What was measured" table on the old model, with the scan tool: each
+# row below is one run (variant, ℓ0, μ, end time). The rows go in two lanes, one run per core,
+# into OUT/lane-1 and OUT/lane-2 (a scan directory takes one invocation at a time); each lane's
+# table is its scan.md. Resumable: run it again to continue. About 1.5 core-hours.
+#   analysis/scans/issue10-old-table.sh OUT
 set -euo pipefail
-out=${1:?usage: issue10-old-table.sh OUT [more analysis/scan options]}
-shift
+out=${1:?usage: issue10-old-table.sh OUT}
 scan="$(dirname "$0")/../scan"
 rows=(
   "old 2 1e-6 139"
@@ -22,7 +23,17 @@ rows=(
   "old-softer 2 0 16"
   "old-no-growth-velocity 2 0 24"
 )
-for r in "${rows[@]}"; do
-  read -r variant ell0 mu t_end <<<"$r"
-  "$scan" --out "$out" --variants "$variant" --ell0 "$ell0" --mu "$mu" --seeds 1 --t-end "$t_end" "$@"
-done
+lane() {
+  local k=$1
+  for ((i = k - 1; i < ${#rows[@]}; i += 2)); do
+    read -r variant ell0 mu t_end <<<"${rows[$i]}"
+    "$scan" --out "$out/lane-$k" --variants "$variant" --ell0 "$ell0" --mu "$mu" --seeds 1 \
+      --t-end "$t_end" --jobs 1
+  done
+}
+lane 1 & first=$!
+lane 2 & second=$!
+status=0
+wait "$first" || status=$?
+wait "$second" || status=$?
+exit "$status"

@@ -17,7 +17,9 @@
 namespace rods {
 
 // The run cannot go on: a non-finite value or an overlap beyond the safety bound (MODEL.md §6).
-// The message names the rods and the step; the state is that of the step before.
+// The message names the rods and the step. The state is left part-way through the failed step
+// (positions drifted, forces half applied): it is not a state to continue or checkpoint, and the
+// World refuses further steps; the last checkpoint (written before the step) stays valid.
 class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
