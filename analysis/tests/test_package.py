@@ -37,7 +37,7 @@ class PackageTest(unittest.TestCase):
 
     def test_a_python_without_numpy_gets_a_hint(self):
         # -S: no site packages, so no numpy: what a plain python3 (pyenv, a bare venv) looks like.
-        for script in ("render.py", "export_vtk.py", "reproduce"):
+        for script in ("render.py", "export_vtk.py", "reproduce", "scan"):
             r = subprocess.run([sys.executable, "-S", os.path.join(kAnalysis, script), "run"],
                                capture_output=True, text=True, timeout=60)
             self.assertEqual(r.returncode, 1, f"{script}: {r.stderr}")

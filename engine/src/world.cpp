@@ -22,6 +22,38 @@ std::int64_t steps_between(double from, double to, double dt) {
   return static_cast<std::int64_t>(std::llround((to - from) / dt));
 }
 
+// The contact laws of one step (MODEL.md §3–4), built once from the parameters. Overdamped, the
+// normal damping is left out: with velocities F/(μ m) of the previous evaluation it would feed
+// each contact force back with a gain 2γ_n δ^{1/2}/μ ≫ 1 and diverge; the substrate drag is the
+// dissipation (MODEL.md §6).
+struct ContactLaws {
+  ContactLaw rod;
+  ContactLaw wall;
+};
+
+ContactLaws contact_laws(const Params& p) {
+  const double gamma_n = p.overdamped ? 0.0 : p.gamma_n;
+  return {{p.k_n, gamma_n, p.gamma_t, p.nu_cc, p.alpha}, {p.k_n, gamma_n, p.gamma_t, p.nu_cw, p.alpha}};
+}
+
+// Adds the wall time of its scope to one phase of the step's timings.
+class PhaseTimer {
+ public:
+  PhaseTimer(PhaseTimings& timings, PhaseTimings::Phase phase)
+      : timings_(timings), phase_(phase), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() {
+    timings_.seconds[phase_] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  PhaseTimings& timings_;
+  PhaseTimings::Phase phase_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 // How many rods ahead the force loop prefetches partner data; ~4 covers a memory latency of
 // ~100 ns at ~30 ns of work per contact.
 constexpr std::size_t kPrefetchAhead = 4;
@@ -53,10 +85,7 @@ struct World::Impl {
 
   int threads() const { return static_cast<int>(params.threads); }
 
-  void refresh_time() {
-    state.time = state.time_origin +
-                 static_cast<double>(state.step - state.time_origin_step) * params.dt;
-  }
+  void refresh_time() { state.time = state.time_at(state.step, params.dt); }
 
   // Hot copy of the state itself (velocities as stored), for the initial neighbour build.
   void fill_bodies_at_rest_state() {
@@ -91,16 +120,21 @@ struct World::Impl {
     const bool growth_in_contacts = params.growth_velocity_in_contacts;
     refresh_growth_factors();
     bodies.resize(n);
+    // Overdamped (MODEL.md §6): the stored forces are the contact and wall forces only, and the
+    // velocities are F/(μ m), τ/(μ I) with them — explicit Euler; there is nothing to predict,
+    // so the "half kicks" below become 0 and the velocity used by the contacts is this one.
+    const bool overdamped = params.overdamped;
+    const double mobility = overdamped ? 1.0 / std::max(params.mu, params.overdamped_mu_floor) : 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads())
     for (std::size_t i = 0; i < n; ++i) {
       const double mass = rod_mass(r.length[i], params);
       const double inertia = rod_inertia(mass, r.length[i]);
-      const double ax = r.fx[i] / mass;
-      const double az = r.fz[i] / mass;
-      const double aw = r.torque[i] / inertia;
-      const double vx = r.vx[i] + half * ax;
-      const double vz = r.vz[i] + half * az;
-      const double w = r.omega[i] + half * aw;
+      const double ax = overdamped ? 0.0 : r.fx[i] / mass;
+      const double az = overdamped ? 0.0 : r.fz[i] / mass;
+      const double aw = overdamped ? 0.0 : r.torque[i] / inertia;
+      const double vx = overdamped ? mobility * r.fx[i] / mass : r.vx[i] + half * ax;
+      const double vz = overdamped ? mobility * r.fz[i] / mass : r.vz[i] + half * az;
+      const double w = overdamped ? mobility * r.torque[i] / inertia : r.omega[i] + half * aw;
       r.vx[i] = vx;
       r.vz[i] = vz;
       r.omega[i] = w;
@@ -124,15 +158,16 @@ struct World::Impl {
 
   // Phase 3: each pair evaluated once, lower id first (so the force is bitwise antisymmetric);
   // then every rod sums its own contacts in ascending partner id; walls; drag; second kick.
-  void forces_and_kick(bool record_virial, bool kick = true) {
+  void forces_and_kick(const ContactLaws& laws, bool record_virial, bool kick = true) {
     RodStore& r = state.rods;
     const std::size_t n = r.size();
     const double half = 0.5 * params.dt;
     const double half_width = 0.5 * params.Lx;
     const double mu = params.mu;
     const bool rotational_drag = params.rotational_drag;
-    const ContactLaw rod_law{params.k_n, params.gamma_n, params.gamma_t, params.nu_cc, params.alpha};
-    const ContactLaw wall_law{params.k_n, params.gamma_n, params.gamma_t, params.nu_cw, params.alpha};
+    const bool overdamped = params.overdamped;
+    const ContactLaw& rod_law = laws.rod;
+    const ContactLaw& wall_law = laws.wall;
     if (record_virial) virial.resize(n);
     double max_overlap = 0.0;
     std::int64_t crossings = 0;
@@ -204,14 +239,17 @@ struct World::Impl {
         wall_fx += w.force.x;
         max_overlap = std::max(max_overlap, w.overlap);
       }
-      // Drag F = −μ m v, τ = −μ I ω at the predicted velocities (MODEL.md §5).
+      // Drag F = −μ m v, τ = −μ I ω at the predicted velocities (MODEL.md §5); overdamped, the
+      // drag is the mobility of the next drift instead.
       const double inertia = rod_inertia(bi.mass, r.length[i]);
-      force = force + (-mu * bi.mass) * Vec2{bi.vx, bi.vz};
-      if (rotational_drag) torque += -mu * inertia * bi.omega;
+      if (!overdamped) {
+        force = force + (-mu * bi.mass) * Vec2{bi.vx, bi.vz};
+        if (rotational_drag) torque += -mu * inertia * bi.omega;
+      }
       r.fx[i] = force.x;
       r.fz[i] = force.z;
       r.torque[i] = torque;
-      if (kick) {
+      if (kick && !overdamped) {
         r.vx[i] += half * force.x / bi.mass;
         r.vz[i] += half * force.z / bi.mass;
         r.omega[i] += half * torque / inertia;
@@ -252,7 +290,7 @@ struct World::Impl {
     } else {
       msg << "overlap " << latest_max_overlap << " d exceeds max_overlap = " << params.max_overlap
           << " between";
-      const ContactLaw law{params.k_n, params.gamma_n, params.gamma_t, params.nu_cc, params.alpha};
+      const ContactLaw law = contact_laws(params).rod;
       int listed = 0;
       for (std::size_t i = 0; i < r.size() && listed < 4; ++i) {
         for (std::int32_t k = 0; k < neighbours.partner_count(i); ++k) {
@@ -279,6 +317,34 @@ struct World::Impl {
     throw SimulationError(failure);
   }
 
+  bool kick_is_limited() const {
+    return (params.division_kick > 0.0 || params.division_kick_tip > 0.0) &&
+           params.division_kick_room < kUnlimitedKickRoom;
+  }
+
+  // The axes of every rod a turned daughter of rod i could reach: within d + 2h_i of its axis
+  // (a daughter's tip moves by less than her length 2h < 2h_i). Found by a scan of the store, not
+  // from the neighbour lists, so the set does not depend on the lists' history; divisions are
+  // rare (a ln2 N dt per step), so this costs less than a hundredth of the force loop.
+  void reachable_segments(std::size_t i, std::vector<Segment>& out) const {
+    const RodStore& r = state.rods;
+    const bool caps = params.length_includes_caps;
+    auto segment = [&](std::size_t k) {
+      return Segment{{r.x[k], r.z[k]}, {std::cos(r.theta[k]), std::sin(r.theta[k])},
+                     half_length(r.length[k], caps)};
+    };
+    out.clear();
+    const Segment own = segment(i);
+    const double reach = 1.0 + 2.0 * own.half_length;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      if (k == i) continue;
+      const double span = own.half_length + half_length(r.length[k], caps) + reach;
+      if (std::fabs(r.x[k] - own.centre.x) > span || std::fabs(r.z[k] - own.centre.z) > span) continue;
+      const Segment other = segment(k);
+      if (closest_points(own, other).distance2 < reach * reach) out.push_back(other);
+    }
+  }
+
   // Phases 4 and 5: division, then outflow, in one compaction that keeps the store sorted by
   // id (survivors in order, daughters appended with fresh ids in parent order).
   void divide_and_remove() {
@@ -295,9 +361,11 @@ struct World::Impl {
     const double t_new = state.time;
     std::vector<Rod> daughters;
     daughters.reserve(2 * dividing.size());
+    std::vector<Segment> touching;  // the rods a kicked daughter could reach
     for (std::size_t i : dividing) {
       events.push_back({r.id[i], r.parent_id[i], r.birth_time[i], RodEvent::kDivided});
-      const auto pair = divide(r.get(i), params, state.next_id, t_new);
+      if (kick_is_limited()) reachable_segments(i, touching);
+      const auto pair = divide(r.get(i), params, state.next_id, t_new, touching);
       state.next_id += 2;
       daughters.push_back(pair[0]);
       daughters.push_back(pair[1]);
@@ -367,45 +435,38 @@ struct World::Impl {
     neighbours.remap(new_index, first, second, r.size());
   }
 
+  // Phase 5: the observables of MODEL.md §8 on the sampling interval.
+  void sample_observables() {
+    accumulate_stress(params, virial, latest);
+    latest.max_overlap = latest_max_overlap;
+    compute_state_observables(params, state, latest);
+    state.next_sample_index += 1;
+  }
+
+  // One step of MODEL.md §6: the phase list, each phase timed.
   void step() {
     if (failed) throw SimulationError("the run stopped at an earlier error: " + failure);
-    using clock = std::chrono::steady_clock;
-    auto seconds = [](clock::time_point a, clock::time_point b) {
-      return std::chrono::duration<double>(b - a).count();
-    };
-    const double t_after = state.time_origin +
-        static_cast<double>(state.step + 1 - state.time_origin_step) * params.dt;
+    const double t_after = state.time_at(state.step + 1, params.dt);
     const bool sample = t_after + 0.5 * params.dt >= state.next_sample_time(params.sample_interval);
     const std::size_t n_before = state.rods.size();
+    const ContactLaws laws = contact_laws(params);
     events.clear();
-
-    const auto t0 = clock::now();
-    kick_drift_grow();
-    const auto t1 = clock::now();
-    timings.neighbour_rebuilds +=
-        static_cast<std::int64_t>(neighbours.update(bodies, params.neighbour_skin, threads()));
-    const auto t2 = clock::now();
-    forces_and_kick(sample);
-    const auto t3 = clock::now();
+    { PhaseTimer timer(timings, PhaseTimings::kKickDrift); kick_drift_grow(); }
+    { PhaseTimer timer(timings, PhaseTimings::kNeighbours); update_neighbours(); }
+    { PhaseTimer timer(timings, PhaseTimings::kForces); forces_and_kick(laws, sample); }
     state.step += 1;
     refresh_time();
-    divide_and_remove();
-    const auto t4 = clock::now();
+    { PhaseTimer timer(timings, PhaseTimings::kDivisionOutflow); divide_and_remove(); }
     sampled = sample;
-    if (sample) {
-      accumulate_stress(params, virial, latest);
-      latest.max_overlap = latest_max_overlap;
-      compute_state_observables(params, state, latest);
-      state.next_sample_index += 1;
-    }
-    const auto t5 = clock::now();
-    timings.seconds[PhaseTimings::kKickDrift] += seconds(t0, t1);
-    timings.seconds[PhaseTimings::kNeighbours] += seconds(t1, t2);
-    timings.seconds[PhaseTimings::kForces] += seconds(t2, t3);
-    timings.seconds[PhaseTimings::kDivisionOutflow] += seconds(t3, t4);
-    timings.seconds[PhaseTimings::kObservables] += seconds(t4, t5);
+    if (sample) { PhaseTimer timer(timings, PhaseTimings::kObservables); sample_observables(); }
     timings.steps += 1;
     timings.rod_steps += static_cast<std::int64_t>(n_before);
+  }
+
+  // Phase 2: the Verlet lists, rebuilt per rod where its motion bound reached skin/2.
+  void update_neighbours() {
+    timings.neighbour_rebuilds +=
+        static_cast<std::int64_t>(neighbours.update(bodies, params.neighbour_skin, threads()));
   }
 };
 
@@ -426,7 +487,7 @@ void World::run_until(double t_end) {
 
 void World::evaluate_forces() {
   impl_->fill_bodies_at_rest_state();
-  impl_->forces_and_kick(/*record_virial=*/false, /*kick=*/false);
+  impl_->forces_and_kick(contact_laws(impl_->params), /*record_virial=*/false, /*kick=*/false);
 }
 
 const Params& World::params() const { return impl_->params; }

@@ -2,7 +2,10 @@
 // mass and momentum; draws respect their constraints and distributions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "growth_division.hpp"
 #include "rod_shape.hpp"
@@ -10,6 +13,13 @@
 
 namespace rods {
 namespace {
+
+// The noise-free division rule (the default has a division kick).
+Params noise_free() {
+  Params p;
+  p.division_kick_tip = 0.0;
+  return p;
+}
 
 Rod moving_parent() {
   Rod p;
@@ -30,7 +40,7 @@ Rod moving_parent() {
 }
 
 TEST(Division, DaughtersTileTheParentAndConserveLengthMassMomentum) {
-  const Params params;
+  const Params params = noise_free();
   const Rod parent = moving_parent();
   const auto kids = divide(parent, params, 100, 3.5);
   const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
@@ -68,7 +78,7 @@ TEST(Division, DaughtersTileTheParentAndConserveLengthMassMomentum) {
 }
 
 TEST(Division, DaughtersTouchButDoNotOverlap) {
-  const Params params;
+  const Params params = noise_free();
   const auto kids = divide(moving_parent(), params, 0, 0.0);
   auto seg = [&](const Rod& r) {
     return Segment{{r.x, r.z}, {std::cos(r.theta), std::sin(r.theta)}, half_length(r.length, true)};
@@ -77,7 +87,7 @@ TEST(Division, DaughtersTouchButDoNotOverlap) {
 }
 
 TEST(Division, CapsExcludedConventionTilesTipToTip) {
-  Params params;
+  Params params = noise_free();
   params.length_includes_caps = false;
   Rod parent = moving_parent();
   const auto kids = divide(parent, params, 0, 0.0);
@@ -87,7 +97,8 @@ TEST(Division, CapsExcludedConventionTilesTipToTip) {
 }
 
 TEST(Division, KickIsBoundedAndKeyedByDaughterId) {
-  Params params;
+  Params params = noise_free();
+  params.division_kick_about_inner_cap = false;
   params.division_kick = 0.05;
   const Rod parent = moving_parent();
   const auto a = divide(parent, params, 40, 0.0);
@@ -95,6 +106,157 @@ TEST(Division, KickIsBoundedAndKeyedByDaughterId) {
   EXPECT_EQ(a[0].theta, b[0].theta);
   EXPECT_NE(a[0].theta, a[1].theta);
   for (const Rod& k : a) EXPECT_LE(std::fabs(k.theta - parent.theta), 0.05);
+}
+
+TEST(Division, DefaultKickKeepsTheSistersTouchingAndTurnsShortRodsMore) {
+  // The default division noise (docs/MODEL.md §2): a tip kick about the inner caps.
+  const Params params;
+  EXPECT_GT(params.division_kick_tip, 0.0);
+  EXPECT_TRUE(params.division_kick_about_inner_cap);
+  EXPECT_GT(division_kick_width(params, 0.5), division_kick_width(params, 1.5));
+  const auto kids = divide(moving_parent(), params, 10, 0.0);
+  auto seg = [&](const Rod& r) {
+    return Segment{{r.x, r.z}, {std::cos(r.theta), std::sin(r.theta)}, half_length(r.length, true)};
+  };
+  EXPECT_NE(kids[0].theta, kids[1].theta);
+  EXPECT_NEAR(std::sqrt(closest_points(seg(kids[0]), seg(kids[1])).distance2), 1.0, 1e-12);
+}
+
+TEST(Division, KickAboutInnerCapsKeepsTheDaughtersTouchingWithoutOverlap) {
+  // Turning each daughter about its inner cap centre (±d/2 from the parent's centre on its
+  // axis) leaves those centres in place: the daughters touch at exactly one point for any pair
+  // of turns below π/2, whatever the kick, and their outer tips swing by 2h sin(turn).
+  Params params = noise_free();
+  params.division_kick = 1.2;
+  params.division_kick_about_inner_cap = true;
+  const Rod parent = moving_parent();
+  const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  const Vec2 r{parent.x, parent.z};
+  auto seg = [&](const Rod& k) {
+    return Segment{{k.x, k.z}, {std::cos(k.theta), std::sin(k.theta)}, half_length(k.length, true)};
+  };
+  for (std::int64_t first = 0; first < 400; first += 2) {
+    const auto kids = divide(parent, params, first, 0.0);
+    EXPECT_GT(std::fabs(kids[0].theta - kids[1].theta), 0.0);
+    EXPECT_NEAR(std::sqrt(closest_points(seg(kids[0]), seg(kids[1])).distance2), 1.0, 1e-12);
+    for (int k = 0; k < 2; ++k) {
+      const Rod& kid = kids[static_cast<std::size_t>(k)];
+      const double side = k == 0 ? -1.0 : 1.0;
+      const double h = half_length(kid.length, true);
+      const Vec2 axis{std::cos(kid.theta), std::sin(kid.theta)};
+      const Vec2 inner = Vec2{kid.x, kid.z} - (side * h) * axis;
+      EXPECT_NEAR(norm2(inner - (r + (0.5 * side) * u)), 0.0, 1e-24);
+      EXPECT_LE(std::fabs(kid.theta - parent.theta), 1.2);
+    }
+  }
+}
+
+TEST(Division, KickOnlyTurnsADaughterWhereThereIsRoom) {
+  // A parent along z between two neighbours touching it side by side (a jammed column): any
+  // turn pushes a daughter's outer end into a neighbour, so with no room the turns are dropped
+  // and the daughters stay collinear; with room to spare the turns are the unlimited draws; with
+  // a free neighbourhood (nothing touching) the limit has nothing to act on.
+  Params params = noise_free();
+  params.division_kick = 0.2;
+  Rod parent = moving_parent();
+  parent.theta = 0.5 * std::numbers::pi;
+  parent.x = 0.0;
+  parent.z = 0.0;
+  const double h = half_length(parent.length, true);
+  const std::vector<Segment> neighbours = {{{-1.0, 0.0}, {0.0, 1.0}, h}, {{1.0, 0.0}, {0.0, 1.0}, h}};
+  params.division_kick_room = 1.0;
+  const auto free_turns = divide(parent, params, 60, 0.0, neighbours);
+  const auto no_neighbours = divide(parent, params, 60, 0.0, {});
+  params.division_kick_room = 0.0;
+  const auto jammed = divide(parent, params, 60, 0.0, neighbours);
+  params.division_kick_room = 0.9;
+  const auto roomy = divide(parent, params, 60, 0.0, neighbours);
+  params.division_kick_room = 0.0;
+  const auto alone = divide(parent, params, 60, 0.0, {});
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_NE(free_turns[k].theta, parent.theta);
+    EXPECT_EQ(free_turns[k].theta, no_neighbours[k].theta);
+    EXPECT_EQ(roomy[k].theta, free_turns[k].theta);
+    EXPECT_EQ(alone[k].theta, free_turns[k].theta);
+    EXPECT_EQ(jammed[k].theta, parent.theta);
+  }
+  // The same draw with a little room: a turn is kept only if its extra overlap fits.
+  params.division_kick_room = 0.05;
+  const auto some = divide(parent, params, 60, 0.0, neighbours);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Segment kid{{some[k].x, some[k].z}, {std::cos(some[k].theta), std::sin(some[k].theta)},
+                      half_length(some[k].length, true)};
+    double deepest = 0.0;
+    for (const Segment& n : neighbours) {
+      deepest = std::max(deepest, 1.0 - std::sqrt(std::min(1.0, closest_points(kid, n).distance2)));
+    }
+    EXPECT_LE(deepest, 0.05 + 1e-12);
+    EXPECT_LE(std::fabs(some[k].theta - parent.theta), std::fabs(free_turns[k].theta - parent.theta));
+  }
+}
+
+TEST(Division, TipKickMovesEachOuterTipSidewaysByAtMostTheTipWidth) {
+  // division_kick_tip = η turns a daughter of half-length h by at most asin(η/2h) about her
+  // inner cap, so her outer tip moves sideways (perpendicular to the parent's axis) by at most η
+  // and the draws reach close to it; disk-like daughters (2h < η) may turn up to π/2.
+  Params params = noise_free();
+  params.division_kick_tip = 0.1;
+  Rod parent = moving_parent();
+  const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  const Vec2 normal{-u.z, u.x};
+  const Vec2 r{parent.x, parent.z};
+  double widest = 0.0;
+  for (std::int64_t first = 0; first < 2000; first += 2) {
+    const auto kids = divide(parent, params, first, 0.0);
+    for (int k = 0; k < 2; ++k) {
+      const Rod& kid = kids[static_cast<std::size_t>(k)];
+      const double side = k == 0 ? -1.0 : 1.0;
+      const double h = half_length(kid.length, true);
+      EXPECT_LE(std::fabs(kid.theta - parent.theta), std::asin(0.1 / (2 * h)) + 1e-15);
+      const Vec2 tip = Vec2{kid.x, kid.z} + (side * h) * Vec2{std::cos(kid.theta), std::sin(kid.theta)};
+      const double sideways = std::fabs(dot(tip - r, normal));
+      EXPECT_LE(sideways, 0.1 + 1e-12);
+      widest = std::max(widest, sideways);
+    }
+  }
+  EXPECT_GT(widest, 0.099);
+  EXPECT_NEAR(division_kick_width(params, 0.01), 0.5 * std::numbers::pi, 1e-15);
+  params.division_kick = 0.2;  // a fixed angle, when set, replaces the tip kick
+  EXPECT_EQ(division_kick_width(params, 0.01), 0.2);
+  EXPECT_EQ(division_kick_width(params, 3.0), 0.2);
+}
+
+TEST(Division, SpinKickIsBoundedKeyedByIdAndLeavesPoseAndMomentum) {
+  Params params = noise_free();
+  params.division_spin = 2.0;
+  const Rod parent = moving_parent();
+  const auto plain = divide(parent, noise_free(), 40, 0.0);
+  const auto a = divide(parent, params, 40, 0.0);
+  const auto b = divide(parent, params, 40, 0.0);
+  double spread = 0.0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a[k].omega, b[k].omega);
+    EXPECT_LE(std::fabs(a[k].omega - parent.omega), 2.0);
+    spread += std::fabs(a[k].omega - parent.omega);
+    EXPECT_EQ(a[k].x, plain[k].x);
+    EXPECT_EQ(a[k].z, plain[k].z);
+    EXPECT_EQ(a[k].theta, plain[k].theta);
+    EXPECT_EQ(a[k].vx, plain[k].vx);
+    EXPECT_EQ(a[k].vz, plain[k].vz);
+  }
+  EXPECT_GT(spread, 0.0);
+  // Over many divisions the kicks are uniform on [−2, 2]: mean 0, variance 4/3.
+  double s = 0, s2 = 0;
+  const int n = 20000;
+  for (int id = 0; id < n; id += 2) {
+    for (const Rod& k : divide(parent, params, id, 0.0)) {
+      const double w = k.omega - parent.omega;
+      s += w;
+      s2 += w * w;
+    }
+  }
+  EXPECT_NEAR(s / n, 0.0, 0.05);
+  EXPECT_NEAR(s2 / n, 4.0 / 3.0, 0.05);
 }
 
 TEST(NewbornTraits, ConstraintsAndMomentsOfTheDraws) {
