@@ -29,7 +29,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Dict, List, Optional, Sequence
 
-from .study import RunSpec, kConfigDir, kRunDir, rodd_arguments
+from .study import RunSpec, short_duration, kConfigDir, kRunDir, rodd_arguments
 
 kDoneMarker = "done"
 kEnvRodd = "RODD"
@@ -85,13 +85,8 @@ def is_done(out: str, spec: RunSpec) -> bool:
     return reached is not None and reached >= spec.until - 1e-9
 
 
-def format_duration(seconds: float) -> str:
-    """'42 s', '12 min', '3.4 h'."""
-    if seconds < 100:
-        return f"{seconds:.0f} s"
-    if seconds < 6000:
-        return f"{seconds / 60:.0f} min"
-    return f"{seconds / 3600:.1f} h"
+# '42 s', '12 min', '3.4 h': the study's own wording for durations.
+format_duration = short_duration
 
 
 @dataclass

@@ -361,17 +361,23 @@ def total_cost_seconds(specs: Sequence[RunSpec]) -> float:
     return sum(s.cost_seconds() for s in specs)
 
 
-def duration_text(seconds: float) -> str:
-    """An estimate for people: "about 40 s", "about 12 min", "about 3.5 h" (never "about 0 min")."""
+def short_duration(seconds: float) -> str:
+    """A duration for people: "40 s", "12 min", "3.5 h" (never "0 min")."""
     if seconds < 59.5:
-        return f"about {max(1, round(seconds))} s"
+        return f"{max(1, round(seconds))} s"
     if seconds < 3570:
-        return f"about {round(seconds / 60)} min"
-    return f"about {seconds / 3600:.1f} h"
+        return f"{round(seconds / 60)} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def duration_text(seconds: float) -> str:
+    """An estimate for people: "about 40 s", "about 12 min", "about 3.5 h"."""
+    return "about " + short_duration(seconds)
 
 
 __all__ = [
     "Change",
+    "short_duration",
     "RunSpec",
     "SCALES",
     "Scale",

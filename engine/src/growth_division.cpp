@@ -73,6 +73,10 @@ Vec2 turned_centre(const Vec2& centre, const Vec2& parent_centre, const Vec2& u,
 
 }  // namespace
 
+bool division_kick_is_limited(const Params& p) {
+  return (p.division_kick > 0.0 || p.division_kick_tip > 0.0) && p.division_kick_room < kUnlimitedKickRoom;
+}
+
 double division_kick_width(const Params& p, double h) {
   if (p.division_kick > 0.0) return p.division_kick;
   if (!(p.division_kick_tip > 0.0)) return 0.0;
@@ -81,7 +85,7 @@ double division_kick_width(const Params& p, double h) {
 }
 
 std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first_id,
-                          double time, const std::vector<Segment>& touching) {
+                          double time, const std::vector<Segment>& reachable) {
   const bool caps = p.length_includes_caps;
   // Daughters tile the parent: each has half its tip-to-tip extent T, centred at ±T/4. With the
   // caps included this is MODEL.md's rule (length l/2 at ±l/4); with the caps excluded, halving
@@ -113,22 +117,24 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
     if (kick_width > 0.0) {
       RandomStream kick(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionKick);
       double turn = kick_width * (2.0 * kick.uniform() - 1.0);
-      const bool limited = p.division_kick_room < kUnlimitedKickRoom;
-      const double half_width = 0.5 * p.Lx;
-      const double unturned = limited ? deepest_overlap({centre, u, h}, touching, half_width) : 0.0;
-      for (int halving = 0; limited && turn != 0.0; ++halving) {
-        const double theta = parent.theta + turn;
-        const Vec2 c = turned_centre(centre, r, u, side, offset, h, theta,
-                                     p.division_kick_about_inner_cap);
-        const Segment turned{c, {std::cos(theta), std::sin(theta)}, h};
-        if (deepest_overlap(turned, touching, half_width) <= unturned + p.division_kick_room) break;
-        turn = halving < kKickHalvings ? 0.5 * turn : 0.0;
+      auto turned = [&](double by) {
+        const double theta = parent.theta + by;
+        return Segment{turned_centre(centre, r, u, side, offset, h, theta,
+                                     p.division_kick_about_inner_cap),
+                       {std::cos(theta), std::sin(theta)}, h};
+      };
+      if (division_kick_is_limited(p)) {
+        const double half_width = 0.5 * p.Lx;
+        const double allowed = deepest_overlap({centre, u, h}, reachable, half_width) + p.division_kick_room;
+        for (int halving = 0; turn != 0.0 && deepest_overlap(turned(turn), reachable, half_width) > allowed;
+             ++halving) {
+          turn = halving < kKickHalvings ? 0.5 * turn : 0.0;
+        }
       }
+      const Segment kicked = turned(turn);
       d.theta = parent.theta + turn;
-      const Vec2 c = turned_centre(centre, r, u, side, offset, h, d.theta,
-                                   p.division_kick_about_inner_cap);
-      d.x = c.x;
-      d.z = c.z;
+      d.x = kicked.centre.x;
+      d.z = kicked.centre.z;
     }
     if (p.division_spin > 0.0) {
       RandomStream spin(static_cast<std::uint64_t>(p.seed), d.id, RandomPurpose::kDivisionSpin);

@@ -26,17 +26,20 @@ NewbornTraits draw_newborn_traits(const Params& params, std::int64_t id, double 
 // first_id and first_id + 1. Total length, mass and momentum are conserved (with caps included;
 // with caps excluded the tip-to-tip extent is what is conserved, see the .cpp).
 //
-// With a division kick, `touching` holds the axes of the rods a turned daughter could reach (her
+// With a division kick, `reachable` holds the axes of the rods a turned daughter could reach (her
 // sister excluded, since she is made here): a turn that would push a daughter deeper than
 // division_kick_room into any of them or a side wall than the unturned daughter already is is halved, up to
 // kKickHalvings times, then dropped, so a daughter only turns where there is room (MODEL.md §2).
 std::array<Rod, 2> divide(const Rod& parent, const Params& params, std::int64_t first_id,
-                          double time, const std::vector<Segment>& touching = {});
+                          double time, const std::vector<Segment>& reachable = {});
 
 // Half-width ε of a daughter's turn at division: division_kick when it is set, else the turn that
 // moves the outer tip of a daughter of half-length h sideways by division_kick_tip η,
 // ε = asin(min(1, η/2h)) (π/2 for disk-like daughters).
 double division_kick_width(const Params& params, double h);
+
+// Whether division_kick_room limits the kick, so that divide needs the reachable rods.
+bool division_kick_is_limited(const Params& params);
 
 // How many times a kick that finds no room is halved before it is dropped.
 inline constexpr int kKickHalvings = 4;

@@ -317,11 +317,6 @@ struct World::Impl {
     throw SimulationError(failure);
   }
 
-  bool kick_is_limited() const {
-    return (params.division_kick > 0.0 || params.division_kick_tip > 0.0) &&
-           params.division_kick_room < kUnlimitedKickRoom;
-  }
-
   // The axes of every rod a turned daughter of rod i could reach: within d + 2h_i of its axis
   // (a daughter's tip moves by less than her length 2h < 2h_i). Found by a scan of the store, not
   // from the neighbour lists, so the set does not depend on the lists' history; divisions are
@@ -361,11 +356,11 @@ struct World::Impl {
     const double t_new = state.time;
     std::vector<Rod> daughters;
     daughters.reserve(2 * dividing.size());
-    std::vector<Segment> touching;  // the rods a kicked daughter could reach
+    std::vector<Segment> reachable;  // the rods a kicked daughter could reach
     for (std::size_t i : dividing) {
       events.push_back({r.id[i], r.parent_id[i], r.birth_time[i], RodEvent::kDivided});
-      if (kick_is_limited()) reachable_segments(i, touching);
-      const auto pair = divide(r.get(i), params, state.next_id, t_new, touching);
+      if (division_kick_is_limited(params)) reachable_segments(i, reachable);
+      const auto pair = divide(r.get(i), params, state.next_id, t_new, reachable);
       state.next_id += 2;
       daughters.push_back(pair[0]);
       daughters.push_back(pair[1]);
