@@ -1,4 +1,6 @@
+configure_file(src/build_id.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp @ONLY)
 add_library(rods_engine
+  ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp
   src/params.cpp
   src/params_toml.cpp
   src/rod_store.cpp
@@ -39,7 +41,7 @@ target_include_directories(rods_engine
 target_link_libraries(rods_engine
   PUBLIC OpenMP::OpenMP_CXX rods::common
   PRIVATE rods::build_flags tomlplusplus::tomlplusplus PkgConfig::XXHASH Boost::serialization)
-target_compile_definitions(rods_engine PUBLIC RODS_BUILD_ID="${RODS_BUILD_ID}")
+# The build id is compiled into build_id.cpp alone (rods/build_id.hpp), so a commit rebuilds one file.
 
 add_executable(rods-bench bench/rods_bench.cpp)
 target_link_libraries(rods-bench PRIVATE rods::engine rods::build_flags)

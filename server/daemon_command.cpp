@@ -1,4 +1,5 @@
 #include "daemon_command.hpp"
+#include "rods/build_id.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -80,10 +81,10 @@ int serve(const RunCommand& c, const DaemonOptions& d) {
     if (!aside.empty()) spdlog::warn("journal entries after the restart point moved to {}", aside);
     if (start.source.empty()) {
       journal->append({{"op", "start"}, {"step", 0}, {"time", 0.0}, {"seed", world.params().seed},
-                       {"config", fs::absolute(dir->run_params_path()).string()}, {"build", RODS_BUILD_ID}});
+                       {"config", fs::absolute(dir->run_params_path()).string()}, {"build", std::string(rods::build_id())}});
     } else {
       journal->append({{"op", "restart"}, {"step", world.state().step}, {"time", world.state().time},
-                       {"from", start.source}, {"build", RODS_BUILD_ID}});
+                       {"from", start.source}, {"build", std::string(rods::build_id())}});
     }
   } catch (const std::runtime_error& err) {
     throw StartupError{kExitCantCreate, err.what()};

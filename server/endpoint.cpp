@@ -1,4 +1,5 @@
 #include "endpoint.hpp"
+#include "rods/build_id.hpp"
 
 #include <fcntl.h>
 #include <sys/socket.h>
@@ -40,7 +41,7 @@ std::string write_endpoint_files(const std::string& data_dir, const Endpoint& e)
                          {"port", e.port},
                          {"pid", static_cast<long>(::getpid())},
                          {"protocol_version", proto::kProtocolVersion},
-                         {"build", RODS_BUILD_ID},
+                         {"build", std::string(rods::build_id())},
                          {"auth", e.auth}};
   if (e.http_port >= 0) j["http_port"] = e.http_port;  // the browser view (browser_view.hpp)
   const std::string text = j.dump() + "\n";

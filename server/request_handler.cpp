@@ -1,4 +1,5 @@
 #include "request_handler.hpp"
+#include "rods/build_id.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -177,7 +178,7 @@ void RequestHandler::hello(const proto::Request& r, SessionState& session, Compl
                  {"idle_timeout_s", config_.idle_timeout_s}};
   done(with_step({{"protocol_version", proto::kProtocolVersion},
                   {"server", "rodd"},
-                  {"build", RODS_BUILD_ID},
+                  {"build", std::string(rods::build_id())},
                   {"methods", methods()},
                   {"limits", limits}},
                  snap->step, snap->time));

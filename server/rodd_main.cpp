@@ -7,6 +7,7 @@
 
 #include <iostream>
 
+#include "rods/build_id.hpp"
 #include "batch_command.hpp"
 #include "cli_numbers.hpp"
 #include "daemon_command.hpp"
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
   bool print_config = false;
   std::string inspect_path;
   std::string max_walltime, walltime_margin;
-  app.set_version_flag("--version", std::string("rodd ") + RODS_BUILD_ID + " (protocol " +
+  app.set_version_flag("--version", std::string("rodd ") + std::string(rods::build_id()) + " (protocol " +
                                         std::to_string(rods::proto::kProtocolVersion) + ")");
   app.add_flag("--batch", batch, "run to --until without serving the protocol, then exit");
   auto* until = app.add_option("--until", batch_command.until, "simulation time to reach in batch mode")

@@ -1,4 +1,5 @@
 #include "run_start.hpp"
+#include "rods/build_id.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -200,9 +201,9 @@ RunStart resolve_run_start(const RunCommand& c, DataDir* dir, const Params& conf
     return start;
   }
 
-  if (info.build_id != RODS_BUILD_ID) {
+  if (info.build_id != rods::build_id()) {
     spdlog::warn("{} was written by build {}; this is {}: the continuation is bit-exact only with "
-                 "the same build", start.source, info.build_id, RODS_BUILD_ID);
+                 "the same build", start.source, info.build_id, rods::build_id());
   }
   if (!c.config_path.empty()) {
     if (run_toml) check_config_matches(config, *run_toml, dir->run_params_path(), steering);

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "rods/build_id.hpp"
 #include "recording_bench.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/simd.hpp"
@@ -223,7 +224,7 @@ int main(int argc, char** argv) {
   const rods::SimdLevel simd = rods::simd_level();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress visible when piped to a file
   const double rss_baseline = peak_rss_bytes();
-  std::printf("rods-bench (build %s; simd %s; load average %s)\n", RODS_BUILD_ID,
+  std::printf("rods-bench (build %s; simd %s; load average %s)\n", std::string(rods::build_id()).c_str(),
               rods::simd_name(simd).c_str(), load_average().c_str());
   std::printf("standard scenario: default parameters, filled to t = %g, then %lld timed steps\n",
               fill_time, static_cast<long long>(timed_steps));

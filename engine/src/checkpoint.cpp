@@ -13,11 +13,8 @@
 #include <cstring>
 
 #include "checkpoint_payload.hpp"
+#include "rods/build_id.hpp"
 #include "rods/world.hpp"
-
-#ifndef RODS_BUILD_ID
-#define RODS_BUILD_ID "unknown"
-#endif
 
 namespace rods {
 namespace {
@@ -93,8 +90,7 @@ Checkpoint make_checkpoint(const World& world) {
 // ---- Encoding --------------------------------------------------------------------------------------
 
 std::string checkpoint_bytes(const Checkpoint& checkpoint) {
-  const std::string_view build_id = RODS_BUILD_ID;
-  static_assert(sizeof(RODS_BUILD_ID) - 1 <= kMaxBuildId, "build id too long");
+  const std::string_view build_id = rods::build_id().substr(0, kMaxBuildId);
   const std::size_t header_bytes = kFixedHeader + build_id.size() + 8;
 
   std::string out;

@@ -4,6 +4,7 @@
 // first and their shared `step` dataset last, so a reader that trusts the shortest dataset of a
 // family never sees a row whose values are missing.
 #include "rods/recorder.hpp"
+#include "rods/build_id.hpp"
 
 #include <pwd.h>
 #include <unistd.h>
@@ -182,7 +183,7 @@ struct Recorder::Impl {
                         std::string_view(options.author.empty() ? user_name() : options.author));
       Handle creator = h5::create_group(h5md.get(), "creator");
       h5::set_attribute(creator.get(), "name", std::string_view("rods"));
-      h5::set_attribute(creator.get(), "version", std::string_view(RODS_BUILD_ID));
+      h5::set_attribute(creator.get(), "version", rods::build_id());
     }
     {
       Handle seg = h5::create_group(f, "segment");

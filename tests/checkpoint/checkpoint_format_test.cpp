@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 
+#include "rods/build_id.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/world.hpp"
 #include "../support/temp_dir.hpp"
@@ -64,7 +65,7 @@ TEST(CheckpointFormat, RoundTripKeepsStateParamsAndExtensions) {
   EXPECT_TRUE(changed_params(ckpt.params, back.params).empty());
   EXPECT_EQ(back.extensions, ckpt.extensions);
   EXPECT_EQ(info.format_version, kCheckpointFormatVersion);
-  EXPECT_EQ(info.build_id, RODS_BUILD_ID);
+  EXPECT_EQ(info.build_id, rods::build_id());
   EXPECT_EQ(info.step, ckpt.state.step);
   EXPECT_EQ(info.rods, ckpt.state.rods.size());
   EXPECT_EQ(info.state_hash, state_hash(ckpt.state));
