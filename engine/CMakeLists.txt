@@ -2,6 +2,7 @@ configure_file(src/build_id.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp @ONL
 add_library(rods_engine
   ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp
   src/params.cpp
+  src/growth_arrest.cpp
   src/params_toml.cpp
   src/rod_store.cpp
   src/state_hash.cpp

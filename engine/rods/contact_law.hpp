@@ -116,13 +116,19 @@ struct WallContact {
   Vec2 force;   // force on the rod
 };
 
+// Overlap of the virtual sphere at a cap centre E (axial coordinate s) with the side wall nearer
+// to it (MODEL.md §4): δ = d/2 − (Lx/2 − |E_x|); positive when touching.
+inline double wall_overlap(const ContactBody& b, double s, double half_width) {
+  return 0.5 - (half_width - std::fabs(b.x + s * b.ux));
+}
+
 // A cap centre E (axial coordinate s) against the side wall nearer to it (MODEL.md §4):
-// δ = d/2 − (Lx/2 − |E_x|), normal −sign(E_x) x̂, m_eff = m.
+// δ = wall_overlap, normal −sign(E_x) x̂, m_eff = m.
 inline WallContact wall_contact(const ContactBody& b, double s, double half_width,
                                 const ContactLaw& law) {
   WallContact out;
   const Vec2 e{b.x + s * b.ux, b.z + s * b.uz};
-  const double delta = 0.5 - (half_width - std::fabs(e.x));
+  const double delta = wall_overlap(b, s, half_width);
   if (!(delta > 0.0)) return out;
   out.touching = true;
   out.overlap = delta;

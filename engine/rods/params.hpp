@@ -29,6 +29,8 @@ struct Params {
   double ell0 = 4.0;                  // mean birth length ℓ0 [d]; mean division length is 2ℓ0
   double growth_rate_cv = 0.1;        // coefficient of variation of a_g [1]
   double division_length_cv = 0.2;    // coefficient of variation of ℓ_m [1]
+  double growth_arrest_overlap = 0.0; // a rod whose deepest overlap δ reaches this stops growing:
+                                      // its rate is a_g max(0, 1 − δ/this); 0: off [d]
   double division_kick = 0.0;         // half-width ε of the uniform angular kick at division [rad]
   double division_kick_tip = 0.1;     // unless division_kick is set: half-width η of the sideways
                                       // move of a daughter's outer tip (ε = asin(η/2h)) [d]

@@ -24,6 +24,13 @@ void fill_bodies_at_rest(const Params& params, const RodStore& r, std::vector<Co
   }
 }
 
+namespace {
+// The multiplier of a_g this step: the growth arrest's, or exactly 1 when it is off.
+double arrest_of(const GrowthFactors& growth, std::size_t i) {
+  return growth.arrest.empty() ? 1.0 : growth.arrest[i];
+}
+}  // namespace
+
 // Velocity Verlet's first half kick, drift, and growth l ← l e^{a_g dt} (MODEL.md §6).
 void kick_drift_grow(const Params& params, const GrowthFactors& growth, RodStore& r,
                      NeighbourList& neighbours, std::vector<ContactBody>& bodies) {
@@ -64,7 +71,7 @@ void kick_drift_grow(const Params& params, const GrowthFactors& growth, RodStore
                                  std::fabs(h_new - h_old));
     bodies[i] = ContactBody{r.x[i], r.z[i], std::cos(r.theta[i]), std::sin(r.theta[i]), h_new,
                             vx + half * ax, vz + half * az, w + half * aw,
-                            growth_in_contacts ? r.growth_rate[i] : 0.0,
+                            growth_in_contacts ? r.growth_rate[i] * arrest_of(growth, i) : 0.0,
                             rod_mass(r.length[i], params)};
   }
 }

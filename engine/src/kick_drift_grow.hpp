@@ -15,6 +15,8 @@ namespace rods {
 // with the store (survivors' factors carried, daughters' computed).
 struct GrowthFactors {
   std::vector<double> factor;  // (n) [1]
+  std::vector<double> arrest;  // (n) growth-arrest multiplier of a_g for this step, or empty
+                               // when growth arrest is off (growth_arrest.hpp) [1]
   double dt = -1.0;            // the dt the factors are for [time]
   void refresh(const RodStore& rods, double step_dt);
 };

@@ -1,5 +1,5 @@
 // The step of MODEL.md §6 as a list of phases (DESIGN.md "The engine"), one file each:
-//   kick_drift_grow → neighbour_list → pair_contacts (pair_filter, candidate_kernel, contact_law) →
+//   growth_arrest (when on) → kick_drift_grow → neighbour_list → pair_contacts (pair_filter, candidate_kernel, contact_law) →
 //   force_sum (second_kick per rod) →
 //   division_outflow → observables.
 #include "rods/world.hpp"
@@ -10,6 +10,7 @@
 #include "contact_laws.hpp"
 #include "division_outflow.hpp"
 #include "force_sum.hpp"
+#include "growth_arrest.hpp"
 #include "growth_division.hpp"
 #include "kick_drift_grow.hpp"
 #include "neighbour_list.hpp"
@@ -66,6 +67,7 @@ struct World::Impl {
     events.clear();
     growth.refresh(state.rods, params.dt);
     { PhaseTimer timer(timings, PhaseTimings::kKickDrift);
+      arrest_growth(params, state.rods, neighbours, bodies, growth);
       kick_drift_grow(params, growth, state.rods, neighbours, bodies); }
     { PhaseTimer timer(timings, PhaseTimings::kNeighbours); update_neighbours(); }
     { PhaseTimer timer(timings, PhaseTimings::kForces); forces(laws, sample, /*kick=*/true); }
