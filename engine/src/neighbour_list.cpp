@@ -13,6 +13,13 @@ constexpr double kDiameter = 1.0;
 // Rounding in the accumulated bound is ~1e-16 per step; rebuilding this much early keeps the
 // guarantee strict without measurable cost.
 constexpr double kBoundMargin = 1e-9;
+// The pair slots are renumbered densely (one pass over every row, what each step cost before the
+// slots were kept up to date) once more than 1/8 of the live pairs took a recycled slot since
+// the last renumbering, or more than 1/4 of the slots are free: a rod's contacts then lie
+// scattered over the contacts array, which costs cache misses at 10⁴–10⁵ rods. In the standard
+// channel that is every few hundred steps; renumbering more often buys nothing measurable.
+constexpr std::size_t kRecycledShareToRenumber = 8;
+constexpr std::size_t kHoleShareToRenumber = 4;
 
 }  // namespace
 
@@ -103,24 +110,29 @@ void NeighbourList::find_partners(const std::vector<ContactBody>& bodies, const 
 }
 
 void NeighbourList::refresh_pair_index(int threads) {
-  if (pair_index_valid_ && pair_index_.size() == partners_.size()) return;
+  const std::size_t live = slot_count_ - free_slots_.size();
+  if (slots_taken_ * kRecycledShareToRenumber > live || free_slots_.size() * kHoleShareToRenumber > live) {
+    renumber_slots(threads);
+  }
+}
+
+void NeighbourList::renumber_slots(int threads) {
   const std::size_t n = count_.size();
-  pair_index_.resize(partners_.size());
-  pair_offset_.resize(n);
+  pair_slot_.resize(partners_.size());
+  std::vector<std::int32_t> row_offset(n);
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    pair_offset_[i] = static_cast<std::int32_t>(total);
+    row_offset[i] = static_cast<std::int32_t>(total);
     total += static_cast<std::size_t>(count_[i] - first_above(i));
   }
-  pair_count_ = total;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t* row = partners(i);
     const std::int32_t above = first_above(i);
-    std::int32_t* out = &pair_index_[i * capacity_];
+    std::int32_t* out = &pair_slot_[i * capacity_];
     for (std::int32_t k = 0; k < count_[i]; ++k) {
       if (k >= above) {
-        out[k] = pair_offset_[i] + (k - above);
+        out[k] = row_offset[i] + (k - above);
         continue;
       }
       // Partner j < i: the pair sits in row j, at the position of i among j's upper partners.
@@ -128,31 +140,49 @@ void NeighbourList::refresh_pair_index(int threads) {
       const std::int32_t* other = partners(j);
       const auto at = static_cast<std::int32_t>(
           std::lower_bound(other, other + count_[j], static_cast<std::int32_t>(i)) - other);
-      out[k] = pair_offset_[j] + (at - first_above(j));
+      out[k] = row_offset[j] + (at - first_above(j));
     }
   }
-  pair_index_valid_ = true;
+  slot_count_ = total;
+  free_slots_.clear();
+  slots_taken_ = 0;
+}
+
+std::int32_t NeighbourList::take_slot() {
+  slots_taken_ += 1;
+  if (free_slots_.empty()) return static_cast<std::int32_t>(slot_count_++);
+  const std::int32_t slot = free_slots_.back();
+  free_slots_.pop_back();
+  return slot;
+}
+
+std::int32_t NeighbourList::slot_in_row(std::size_t i, std::int32_t j) const {
+  const std::int32_t* row = partners(i);
+  const std::int32_t* at = std::lower_bound(row, row + count_[i], j);
+  return pair_slot_[i * capacity_ + static_cast<std::size_t>(at - row)];
 }
 
 void NeighbourList::ensure_capacity(std::size_t needed) {
   if (needed <= capacity_) return;
   std::size_t grown = capacity_;
   while (grown < needed) grown *= 2;
-  std::vector<std::int32_t> wider(count_.size() * grown);
+  std::vector<std::int32_t> wider(count_.size() * grown), wider_slots(count_.size() * grown);
   for (std::size_t i = 0; i < count_.size(); ++i) {
     std::copy_n(&partners_[i * capacity_], count_[i], &wider[i * grown]);
+    std::copy_n(&pair_slot_[i * capacity_], count_[i], &wider_slots[i * grown]);
   }
   partners_.swap(wider);
+  pair_slot_.swap(wider_slots);
   capacity_ = grown;
 }
 
 void NeighbourList::rebuild_all(const std::vector<ContactBody>& bodies, double skin, int threads) {
-  pair_index_valid_ = false;
   const std::size_t n = bodies.size();
   count_.assign(n, 0);
   motion_bound_.assign(n, 0.0);
   if (n == 0) {
     partners_.clear();
+    renumber_slots(threads);
     return;
   }
   const double cutoff = kDiameter + skin;
@@ -176,28 +206,36 @@ void NeighbourList::rebuild_all(const std::vector<ContactBody>& bodies, double s
     std::copy(found[i].begin(), found[i].end(), &partners_[i * capacity_]);
     count_[i] = static_cast<std::int32_t>(found[i].size());
   }
+  renumber_slots(threads);
 }
 
-void NeighbourList::insert_partner(std::size_t i, std::int32_t j) {
-  pair_index_valid_ = false;
+void NeighbourList::insert_partner(std::size_t i, std::int32_t j, std::int32_t slot) {
   ensure_capacity(static_cast<std::size_t>(count_[i]) + 1);
   std::int32_t* row = &partners_[i * capacity_];
   std::int32_t* end = row + count_[i];
   std::int32_t* at = std::lower_bound(row, end, j);
   if (at != end && *at == j) return;
+  std::int32_t* slots = &pair_slot_[i * capacity_];
+  const std::ptrdiff_t pos = at - row;
   std::copy_backward(at, end, end + 1);
+  std::copy_backward(slots + pos, slots + count_[i], slots + count_[i] + 1);
   *at = j;
+  slots[pos] = slot;
   count_[i] += 1;
 }
 
-void NeighbourList::erase_partner(std::size_t i, std::int32_t j) {
-  pair_index_valid_ = false;
+std::int32_t NeighbourList::erase_partner(std::size_t i, std::int32_t j) {
   std::int32_t* row = &partners_[i * capacity_];
   std::int32_t* end = row + count_[i];
   std::int32_t* at = std::lower_bound(row, end, j);
-  if (at == end || *at != j) return;
+  if (at == end || *at != j) return -1;
+  std::int32_t* slots = &pair_slot_[i * capacity_];
+  const std::ptrdiff_t pos = at - row;
+  const std::int32_t slot = slots[pos];
   std::copy(at + 1, end, at);
+  std::copy(slots + pos + 1, slots + count_[i], slots + pos);
   count_[i] -= 1;
+  return slot;
 }
 
 std::size_t NeighbourList::update(const std::vector<ContactBody>& bodies, double skin,
@@ -229,28 +267,41 @@ std::size_t NeighbourList::update(const std::vector<ContactBody>& bodies, double
   }
   std::vector<char> is_due(n, 0);
   for (std::int32_t i : due) is_due[static_cast<std::size_t>(i)] = 1;
-  // Serial, in index order: the merge touches other rods' rows.
+  // Serial, in index order: the merge touches other rods' rows. The lists are symmetric before
+  // and after (find_partners decides a pair the same from both rods), so a pair of two due rods
+  // is settled by the first of them, in index order: a dropped one frees its slot there, a new
+  // one takes its slot there and the second finds it in the first's new row.
+  std::vector<std::int32_t> old, old_slots, fresh_slots;
   for (std::size_t k = 0; k < due.size(); ++k) {
     const auto i = static_cast<std::size_t>(due[k]);
+    const auto self = static_cast<std::int32_t>(i);
     const std::vector<std::int32_t>& fresh = found[k];
-    const std::vector<std::int32_t> old(partners(i), partners(i) + count_[i]);
-    for (std::int32_t j : old) {
-      if (!is_due[static_cast<std::size_t>(j)] &&
-          !std::binary_search(fresh.begin(), fresh.end(), j)) {
-        erase_partner(static_cast<std::size_t>(j), static_cast<std::int32_t>(i));
-      }
+    old.assign(partners(i), partners(i) + count_[i]);
+    old_slots.assign(pair_index(i), pair_index(i) + count_[i]);
+    for (std::size_t p = 0; p < old.size(); ++p) {
+      const auto j = static_cast<std::size_t>(old[p]);
+      if (std::binary_search(fresh.begin(), fresh.end(), old[p])) continue;
+      if (!is_due[j]) erase_partner(j, self);
+      if (!is_due[j] || j > i) free_slot(old_slots[p]);
     }
-    for (std::int32_t j : fresh) {
-      if (!is_due[static_cast<std::size_t>(j)] &&
-          !std::binary_search(old.begin(), old.end(), j)) {
-        insert_partner(static_cast<std::size_t>(j), static_cast<std::int32_t>(i));
+    fresh_slots.resize(fresh.size());
+    for (std::size_t q = 0; q < fresh.size(); ++q) {
+      const auto j = static_cast<std::size_t>(fresh[q]);
+      const auto at = std::lower_bound(old.begin(), old.end(), fresh[q]);
+      if (at != old.end() && *at == fresh[q]) {
+        fresh_slots[q] = old_slots[static_cast<std::size_t>(at - old.begin())];
+      } else if (is_due[j] && j < i) {
+        fresh_slots[q] = slot_in_row(j, self);
+      } else {
+        fresh_slots[q] = take_slot();
+        if (!is_due[j]) insert_partner(j, self, fresh_slots[q]);
       }
     }
     ensure_capacity(fresh.size());
     std::copy(fresh.begin(), fresh.end(), &partners_[i * capacity_]);
+    std::copy(fresh_slots.begin(), fresh_slots.end(), &pair_slot_[i * capacity_]);
     count_[i] = static_cast<std::int32_t>(fresh.size());
     motion_bound_[i] = 0.0;
-    pair_index_valid_ = false;
   }
   return due.size();
 }
@@ -258,56 +309,113 @@ std::size_t NeighbourList::update(const std::vector<ContactBody>& bodies, double
 void NeighbourList::remap(const std::vector<std::int32_t>& new_index,
                           const std::vector<std::int32_t>& first_daughter,
                           const std::vector<std::int32_t>& second_daughter, std::size_t n_new) {
+  // In place, without a second copy of the lists (at 5×10⁴ rods a rod divides every step, and a
+  // fresh n × capacity array per step costs more than the mapping): the rods that stay keep their
+  // order (new index ≤ old index), so their rows move down over rows already read; the rows of
+  // the rods that divided are mapped first, for their daughters, who come last.
+  // Slots: a pair of two rods that stay keeps its slot; a pair with a rod that divided or left
+  // frees its slot (once); every pair of a daughter takes a slot once the rows are written.
+  struct Entry {
+    std::int32_t partner, slot;  // slot kNoSlot: not yet given
+  };
+  constexpr std::int32_t kNoSlot = -1;
   const std::size_t n_old = count_.size();
-  std::size_t cap = capacity_;
-  std::vector<std::int32_t> rows(n_new * cap);
-  std::vector<std::int32_t> counts(n_new, 0);
-  std::vector<double> bound(n_new, 0.0);
-  std::vector<std::int32_t> mapped;
+  auto stays = [&](std::size_t j) { return new_index[j] >= 0; };
+  // Daughters' indices are above every survivor's and ascend with the parent's old index, first
+  // before second: appending them after the survivors keeps a row sorted.
+  auto append_daughters = [&](std::size_t j, std::vector<Entry>& out) {
+    if (first_daughter[j] >= 0) out.push_back({first_daughter[j], kNoSlot});
+    if (second_daughter[j] >= 0) out.push_back({second_daughter[j], kNoSlot});
+  };
+  std::vector<Entry> born;                  // the daughters' rows, one after another
+  std::vector<std::size_t> born_row, born_start, born_parent;
+  std::vector<Entry> head, tail;
   for (std::size_t i = 0; i < n_old; ++i) {
-    mapped.clear();
-    bool reordered = false;  // a divided partner: its daughters sit at the end, so re-sort
+    if (stays(i)) continue;
     for (std::int32_t k = 0; k < count_[i]; ++k) {
       const auto j = static_cast<std::size_t>(partners(i)[k]);
-      if (new_index[j] >= 0) {
-        mapped.push_back(new_index[j]);
-      } else {
-        if (first_daughter[j] >= 0) mapped.push_back(first_daughter[j]);
-        if (second_daughter[j] >= 0) mapped.push_back(second_daughter[j]);
-        reordered = reordered || first_daughter[j] >= 0 || second_daughter[j] >= 0;
-      }
+      if (stays(j) || i < j) free_slot(pair_index(i)[k]);
     }
-    const bool divided = new_index[i] < 0;
-    const std::int32_t targets[2] = {divided ? first_daughter[i] : new_index[i],
-                                     divided ? second_daughter[i] : -1};
-    for (int t = 0; t < 2; ++t) {
-      if (targets[t] < 0) continue;
-      const auto row = static_cast<std::size_t>(targets[t]);
-      const bool has_sibling = divided && targets[1 - t] >= 0;
-      const std::size_t size = mapped.size() + (has_sibling ? 1 : 0);
-      if (size > cap) {  // widen the new rows, keeping those already written
-        std::size_t grown = cap;
-        while (grown < size) grown *= 2;
-        std::vector<std::int32_t> wider(n_new * grown);
-        for (std::size_t r = 0; r < n_new; ++r) {
-          std::copy_n(&rows[r * cap], counts[r], &wider[r * grown]);
-        }
-        rows.swap(wider);
-        cap = grown;
+    for (const std::int32_t d : {first_daughter[i], second_daughter[i]}) {
+      if (d < 0) continue;
+      const std::int32_t sister = d == first_daughter[i] ? second_daughter[i] : first_daughter[i];
+      head.clear();
+      tail.clear();
+      for (std::int32_t k = 0; k < count_[i]; ++k) {
+        const auto j = static_cast<std::size_t>(partners(i)[k]);
+        if (stays(j)) head.push_back({new_index[j], kNoSlot});
+        else append_daughters(j, tail);
       }
-      std::int32_t* out = &rows[row * cap];
-      std::copy(mapped.begin(), mapped.end(), out);
-      if (has_sibling) out[mapped.size()] = targets[1 - t];
-      if (reordered || has_sibling) std::sort(out, out + size);
-      counts[row] = static_cast<std::int32_t>(size);
-      bound[row] = motion_bound_[i];
+      if (sister >= 0) tail.push_back({sister, kNoSlot});
+      std::sort(tail.begin(), tail.end(),
+                [](const Entry& a, const Entry& b) { return a.partner < b.partner; });
+      born_row.push_back(static_cast<std::size_t>(d));
+      born_start.push_back(born.size());
+      born_parent.push_back(i);
+      born.insert(born.end(), head.begin(), head.end());
+      born.insert(born.end(), tail.begin(), tail.end());
     }
   }
-  partners_.swap(rows);
-  count_.swap(counts);
-  pair_index_valid_ = false;
-  motion_bound_.swap(bound);
-  capacity_ = cap;
+  born_start.push_back(born.size());
+  std::vector<double> parent_bound;  // read before the survivors' bounds move down over them
+  for (std::size_t p : born_parent) parent_bound.push_back(motion_bound_[p]);
+  auto write_row = [&](std::size_t row, const Entry* entries, std::size_t size) {
+    ensure_capacity(size);
+    for (std::size_t e = 0; e < size; ++e) {
+      partners_[row * capacity_ + e] = entries[e].partner;
+      pair_slot_[row * capacity_ + e] = entries[e].slot;
+    }
+    count_[row] = static_cast<std::int32_t>(size);
+  };
+  for (std::size_t i = 0; i < n_old; ++i) {
+    if (!stays(i)) continue;
+    // The partners that stay go straight to the new row (at or below this one, each written at
+    // or before where it was read); a divided partner's daughters go after them.
+    const auto row = static_cast<std::size_t>(new_index[i]);
+    tail.clear();
+    std::int32_t kept = 0;
+    for (std::int32_t k = 0; k < count_[i]; ++k) {
+      const std::size_t from = i * capacity_ + static_cast<std::size_t>(k);
+      const auto j = static_cast<std::size_t>(partners_[from]);
+      if (!stays(j)) {
+        append_daughters(j, tail);
+        continue;
+      }
+      const std::size_t to = row * capacity_ + static_cast<std::size_t>(kept++);
+      partners_[to] = new_index[j];
+      pair_slot_[to] = pair_slot_[from];
+    }
+    count_[row] = kept;
+    if (!tail.empty()) {
+      ensure_capacity(static_cast<std::size_t>(kept) + tail.size());
+      for (const Entry& e : tail) {
+        const std::size_t to = row * capacity_ + static_cast<std::size_t>(count_[row]++);
+        partners_[to] = e.partner;
+        pair_slot_[to] = e.slot;
+      }
+    }
+    motion_bound_[row] = motion_bound_[i];
+  }
+  count_.resize(n_new);
+  motion_bound_.resize(n_new);
+  partners_.resize(n_new * capacity_);
+  pair_slot_.resize(n_new * capacity_);
+  for (std::size_t b = 0; b < born_row.size(); ++b) {
+    write_row(born_row[b], &born[born_start[b]], born_start[b + 1] - born_start[b]);
+    motion_bound_[born_row[b]] = parent_bound[b];
+  }
+  std::sort(born_row.begin(), born_row.end());
+  for (std::size_t row : born_row) {
+    for (std::int32_t k = 0; k < count_[row]; ++k) {
+      std::int32_t& slot = pair_slot_[row * capacity_ + static_cast<std::size_t>(k)];
+      if (slot != kNoSlot) continue;  // given from the partner's row (a daughter too)
+      slot = take_slot();
+      const auto j = static_cast<std::size_t>(partners(row)[k]);
+      const std::int32_t* other = partners(j);
+      const auto at = std::lower_bound(other, other + count_[j], static_cast<std::int32_t>(row)) - other;
+      pair_slot_[j * capacity_ + static_cast<std::size_t>(at)] = slot;
+    }
+  }
 }
 
 }  // namespace rods

@@ -48,13 +48,18 @@ class NeighbourList {
     while (k > 0 && static_cast<std::size_t>(row[k - 1]) > i) --k;
     return k;
   }
-  // Each listed pair has one index in [0, pair_count()), numbered row by row over the partners
-  // above the row's rod; pair_index(i)[k] is the index of the pair in slot (i, k), seen from
-  // either rod. A pair evaluated once from its lower rod is read back by both through it, and
-  // the per-pair results need ~(pairs) entries rather than (rods × capacity). Valid after
-  // refresh_pair_index().
-  const std::int32_t* pair_index(std::size_t i) const { return &pair_index_[i * capacity_]; }
-  std::size_t pair_count() const { return pair_count_; }
+  // Each listed pair has one slot in [0, pair_count()), the same seen from either rod:
+  // pair_index(i)[k] is the slot of the pair in entry (i, k). A pair evaluated once from its lower
+  // rod is read back by both through it, and the per-pair results need ~(pairs) entries rather
+  // than (rods × capacity). Slots are kept up to date by every change of the lists (a new pair
+  // takes a freed slot, a dropped pair frees its own), so a step whose lists changed in a few
+  // rows costs a few slots, not a pass over every row; some slots may be free (unread holes).
+  // Which slot a pair has never changes a result: it only says where its contact is kept.
+  const std::int32_t* pair_index(std::size_t i) const { return &pair_slot_[i * capacity_]; }
+  std::size_t pair_count() const { return slot_count_; }
+  // Renumbers the slots densely, row by row over the partners above the row's rod, once enough
+  // pairs have taken recycled slots since the last renumbering that the contacts of one rod lie
+  // scattered in memory (or the holes are many); otherwise does nothing.
   void refresh_pair_index(int threads);
   double motion_bound(std::size_t i) const { return motion_bound_[i]; }
 
@@ -63,17 +68,23 @@ class NeighbourList {
   void find_partners(const std::vector<ContactBody>& bodies, const Grid& grid, std::size_t i,
                      double cutoff, std::vector<std::int32_t>& out) const;
   void ensure_capacity(std::size_t needed);
-  void insert_partner(std::size_t i, std::int32_t j);
-  void erase_partner(std::size_t i, std::int32_t j);
+  void insert_partner(std::size_t i, std::int32_t j, std::int32_t slot);
+  // Removes j from row i; returns the pair's slot.
+  std::int32_t erase_partner(std::size_t i, std::int32_t j);
+  // Slot of the pair (i, j) from row i, which must list j.
+  std::int32_t slot_in_row(std::size_t i, std::int32_t j) const;
+  std::int32_t take_slot();
+  void free_slot(std::int32_t slot) { free_slots_.push_back(slot); }
+  void renumber_slots(int threads);
 
   std::size_t capacity_ = 16;
   std::vector<std::int32_t> partners_;   // size × capacity_, row i sorted ascending
   std::vector<std::int32_t> count_;
   std::vector<double> motion_bound_;     // D_i [d]
-  std::vector<std::int32_t> pair_index_;  // size × capacity_, see pair_index()
-  std::vector<std::int32_t> pair_offset_; // first pair index of each row
-  std::size_t pair_count_ = 0;
-  bool pair_index_valid_ = false;
+  std::vector<std::int32_t> pair_slot_;  // size × capacity_, see pair_index()
+  std::vector<std::int32_t> free_slots_; // slots of dropped pairs, reused last-freed first
+  std::size_t slot_count_ = 0;           // slots in use or free
+  std::size_t slots_taken_ = 0;          // slots handed to new pairs since the last renumbering
 };
 
 }  // namespace rods

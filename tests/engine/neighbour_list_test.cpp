@@ -31,15 +31,27 @@ bool listed(const NeighbourList& list, std::size_t i, std::size_t j) {
   return std::binary_search(row, row + list.partner_count(i), static_cast<std::int32_t>(j));
 }
 
+// Rows sorted and symmetric, and every listed pair has one slot of its own below pair_count(),
+// the same from both rods (the contacts array is indexed by it).
 void expect_rows_sorted_and_symmetric(const NeighbourList& list) {
+  std::vector<int> owners(list.pair_count(), 0);
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::int32_t* row = list.partners(i);
     EXPECT_TRUE(std::is_sorted(row, row + list.partner_count(i)));
     for (std::int32_t k = 0; k < list.partner_count(i); ++k) {
-      EXPECT_NE(static_cast<std::size_t>(row[k]), i);
-      EXPECT_TRUE(listed(list, static_cast<std::size_t>(row[k]), i)) << i << " " << row[k];
+      const auto j = static_cast<std::size_t>(row[k]);
+      EXPECT_NE(j, i);
+      ASSERT_TRUE(listed(list, j, i)) << i << " " << j;
+      const std::int32_t slot = list.pair_index(i)[k];
+      ASSERT_TRUE(slot >= 0 && static_cast<std::size_t>(slot) < list.pair_count()) << i << " " << j;
+      const std::int32_t* other = list.partners(j);
+      const auto at = std::lower_bound(other, other + list.partner_count(j),
+                                       static_cast<std::int32_t>(i)) - other;
+      EXPECT_EQ(list.pair_index(j)[at], slot) << "pair " << i << "," << j;
+      if (i < j) owners[static_cast<std::size_t>(slot)] += 1;
     }
   }
+  for (std::size_t s = 0; s < owners.size(); ++s) EXPECT_LE(owners[s], 1) << "slot " << s;
 }
 
 TEST(NeighbourList, RebuildListsExactlyThePairsWithinCutoff) {
@@ -83,6 +95,8 @@ TEST(NeighbourList, PartialUpdatesNeverMissAContact) {
       b.h += dh;
     }
     rebuilt += list.update(bodies, skin, 2);
+    if (s % 7 == 0) list.refresh_pair_index(2);
+    expect_rows_sorted_and_symmetric(list);
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       for (std::size_t j = i + 1; j < bodies.size(); ++j) {
         if (axis_distance(bodies[i], bodies[j]) < 1.0) {
@@ -115,6 +129,101 @@ TEST(NeighbourList, RemapAfterDivisionAndRemoval) {
   EXPECT_EQ(list.partner_count(1), 2);        // rod 0 and the sibling; not the removed rod
   EXPECT_EQ(list.motion_bound(1), 0.1);       // inherited from the parent
   expect_rows_sorted_and_symmetric(list);
+}
+
+// One round of fates as divide_and_remove makes them: each rod stays, divides or leaves;
+// survivors keep their order, then come the daughters (halves of the parent's axis), each of
+// whom may leave at once.
+struct Fates {
+  std::vector<std::int32_t> new_index, first, second;
+  std::vector<ContactBody> next;
+};
+
+Fates random_fates(std::mt19937_64& rng, const std::vector<ContactBody>& bodies) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::size_t n = bodies.size();
+  Fates f{std::vector<std::int32_t>(n, -1), std::vector<std::int32_t>(n, -1),
+          std::vector<std::int32_t>(n, -1), {}};
+  std::vector<std::size_t> dividing;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double fate = u(rng);
+    if (fate < 0.05) {
+      dividing.push_back(i);
+    } else if (fate <= 0.98) {  // otherwise it leaves
+      f.new_index[i] = static_cast<std::int32_t>(f.next.size());
+      f.next.push_back(bodies[i]);
+    }
+  }
+  for (std::size_t i : dividing) {
+    for (int side = 0; side < 2; ++side) {
+      if (u(rng) < 0.1) continue;
+      ContactBody child = bodies[i];
+      child.h *= 0.5;
+      const double shift = (side == 0 ? 0.5 : -0.5) * bodies[i].h;
+      child.x += shift * child.ux;
+      child.z += shift * child.uz;
+      (side == 0 ? f.first : f.second)[i] = static_cast<std::int32_t>(f.next.size());
+      f.next.push_back(child);
+    }
+  }
+  return f;
+}
+
+// Remaps `list` by the fates and checks what the remap owes: every rod's images (itself, or its
+// daughters) inherit its motion bound, and every listed pair is listed between all images of its
+// two rods; rows stay sorted and symmetric, with one slot per pair.
+void remap_and_check(NeighbourList& list, const Fates& f) {
+  auto images = [&](std::size_t i) {
+    std::vector<std::int32_t> out;
+    for (std::int32_t m : {f.new_index[i], f.first[i], f.second[i]}) if (m >= 0) out.push_back(m);
+    return out;
+  };
+  std::vector<double> bound(f.next.size());
+  std::vector<std::pair<std::int32_t, std::int32_t>> carried;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    for (std::int32_t m : images(i)) bound[static_cast<std::size_t>(m)] = list.motion_bound(i);
+    for (std::int32_t k = 0; k < list.partner_count(i); ++k) {
+      for (std::int32_t a : images(i)) {
+        for (std::int32_t b : images(static_cast<std::size_t>(list.partners(i)[k]))) carried.push_back({a, b});
+      }
+    }
+  }
+  list.remap(f.new_index, f.first, f.second, f.next.size());
+  ASSERT_EQ(list.size(), f.next.size());
+  expect_rows_sorted_and_symmetric(list);
+  for (std::size_t i = 0; i < list.size(); ++i) EXPECT_EQ(list.motion_bound(i), bound[i]) << i;
+  for (const auto& [a, b] : carried) {
+    EXPECT_TRUE(listed(list, static_cast<std::size_t>(a), static_cast<std::size_t>(b))) << a << "," << b;
+  }
+}
+
+TEST(NeighbourList, SlotsStayConsistentThroughRemapsAndUpdates) {
+  // Rounds of random fates, each followed by partial updates: every pair keeps one slot of its
+  // own, seen alike from both rods, without a renumbering in between.
+  std::mt19937_64 rng(5);
+  auto bodies = random_bodies(rng, 300, 12.0);
+  NeighbourList list;
+  list.rebuild_all(bodies, 0.4, 1);
+  std::normal_distribution<double> step(0.0, 0.01);
+  int partial_updates = 0;
+  for (int round = 0; round < 30; ++round) {
+    Fates fates = random_fates(rng, bodies);
+    remap_and_check(list, fates);
+    bodies.swap(fates.next);
+    for (int s = 0; s < 3; ++s) {
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        const double scale = 1.0 + static_cast<double>(i % 7);  // rods due at different times
+        const double dx = scale * step(rng), dz = scale * step(rng);
+        bodies[i].x += dx;
+        bodies[i].z += dz;
+        list.add_motion(i, std::sqrt(dx * dx + dz * dz));
+      }
+      const std::size_t rebuilt = list.update(bodies, 0.4, 2);
+      if (rebuilt > 0 && rebuilt < bodies.size()) partial_updates += 1;
+      expect_rows_sorted_and_symmetric(list);
+    }
+  }
+  EXPECT_GT(partial_updates, 20);  // the slots went through partial updates, not only rebuilds
 }
 
 TEST(NeighbourList, ThreadCountDoesNotChangeTheLists) {
