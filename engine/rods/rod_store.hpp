@@ -62,16 +62,21 @@ struct RodStore {
   void for_each_column(F&& f) const {
     std::apply([&](auto... column) { (f(this->*column), ...); }, kColumns);
   }
-  // This store becomes rows[k] of src, k = 0.., followed by the rods of `extra`.
-  void gather(const RodStore& src, const std::vector<std::size_t>& rows, const RodStore& extra) {
+  // This store keeps its rows[k], k = 0.. (ascending), followed by the rods of `extra`. In
+  // place: each kept row moves down over one already moved or dropped, and the leading rows
+  // that stay where they are are not touched (at 5×10⁴ rods a rod divides every step, and a
+  // fresh copy of every column per step cost more than the division itself).
+  void keep_rows_then_append(const std::vector<std::size_t>& rows, const RodStore& extra) {
+    std::size_t first_moved = 0;
+    while (first_moved < rows.size() && rows[first_moved] == first_moved) ++first_moved;
     std::apply(
         [&](auto... column) {
-          ((this->*column).resize(rows.size() + extra.size()), ...);
-          auto copy = [&](auto& dst, const auto& from, const auto& more) {
-            for (std::size_t k = 0; k < rows.size(); ++k) dst[k] = from[rows[k]];
-            std::copy(more.begin(), more.end(), dst.begin() + static_cast<std::ptrdiff_t>(rows.size()));
+          auto keep = [&](auto& dst, const auto& more) {
+            for (std::size_t k = first_moved; k < rows.size(); ++k) dst[k] = dst[rows[k]];
+            dst.resize(rows.size());
+            dst.insert(dst.end(), more.begin(), more.end());
           };
-          (copy(this->*column, src.*column, extra.*column), ...);
+          (keep(this->*column, extra.*column), ...);
         },
         kColumns);
   }

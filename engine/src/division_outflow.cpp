@@ -33,24 +33,20 @@ void reachable_segments(const Params& params, const RodStore& r, std::size_t i,
 }
 
 // The parent's contacts were evaluated before it divided: each daughter carries half of its
-// virial, so the sum over the channel is unchanged.
-VirialField carried_virial(const VirialField& virial, std::size_t n_new,
-                           const std::vector<std::size_t>& survivors,
-                           const std::vector<std::size_t>& born_parent) {
-  VirialField kept;
-  kept.resize(n_new);
-  auto carry = [&](std::size_t to, std::size_t from, double share) {
-    kept.x[to] = virial.x[from];
-    kept.z[to] = virial.z[from];
-    kept.xx[to] = share * virial.xx[from];
-    kept.xz[to] = share * virial.xz[from];
-    kept.zx[to] = share * virial.zx[from];
-    kept.zz[to] = share * virial.zz[from];
-    kept.wall_fx[to] = share * virial.wall_fx[from];
+// virial, so the sum over the channel is unchanged. Compacted in place like the store (the
+// parents' entries are read before the survivors move down over them).
+void carry_virial(VirialField& virial, const std::vector<std::size_t>& survivors,
+                  const std::vector<std::size_t>& born_parent) {
+  std::vector<double> born(born_parent.size());
+  auto carry = [&](std::vector<double>& column, double daughter_share) {
+    for (std::size_t k = 0; k < born_parent.size(); ++k) born[k] = daughter_share * column[born_parent[k]];
+    for (std::size_t k = 0; k < survivors.size(); ++k) column[k] = column[survivors[k]];
+    column.resize(survivors.size());
+    column.insert(column.end(), born.begin(), born.end());
   };
-  for (std::size_t k = 0; k < survivors.size(); ++k) carry(k, survivors[k], 1.0);
-  for (std::size_t k = 0; k < born_parent.size(); ++k) carry(survivors.size() + k, born_parent[k], 0.5);
-  return kept;
+  carry(virial.x, 1.0);
+  carry(virial.z, 1.0);
+  for (auto* column : {&virial.xx, &virial.xz, &virial.zx, &virial.zz, &virial.wall_fx}) carry(*column, 0.5);
 }
 
 }  // namespace
@@ -114,16 +110,12 @@ void divide_and_remove(const Params& params, WorldState& state, GrowthFactors& g
       born_parent.push_back(dividing[k]);
     }
   }
-  RodStore out;
-  out.gather(r, survivors, born);
-  r = std::move(out);
-  std::vector<double> factor(r.size());
-  for (std::size_t k = 0; k < survivors.size(); ++k) factor[k] = growth.factor[survivors[k]];
-  for (std::size_t k = 0; k < born.size(); ++k) {
-    factor[survivors.size() + k] = std::exp(born.growth_rate[k] * params.dt);
-  }
-  growth.factor.swap(factor);
-  if (virial.x.size() == n) virial = carried_virial(virial, r.size(), survivors, born_parent);
+  r.keep_rows_then_append(survivors, born);
+  std::vector<double>& factor = growth.factor;  // compacted the same way, in place
+  for (std::size_t k = 0; k < survivors.size(); ++k) factor[k] = factor[survivors[k]];
+  factor.resize(survivors.size());
+  for (std::size_t k = 0; k < born.size(); ++k) factor.push_back(std::exp(born.growth_rate[k] * params.dt));
+  if (virial.x.size() == n) carry_virial(virial, survivors, born_parent);
   neighbours.remap(new_index, first, second, r.size());
 }
 
