@@ -9,6 +9,7 @@ add_library(rods_engine
   src/neighbour_list.cpp
   src/kick_drift_grow.cpp
   src/pair_contacts.cpp
+  src/sphere_chain.cpp
   src/force_sum.cpp
   src/step_failure.cpp
   src/division_outflow.cpp

@@ -18,6 +18,11 @@ namespace rods {
 // spherocylinder of unit density, m = (π/4)(l − 1/3).
 enum class MassModel { kLine, kVolume };
 
+// Rod–rod contact rule of MODEL.md §3: one virtual sphere at the closest points of the two axes
+// (with the midpoint rule for near-parallel axes), or a line of virtual spheres along each axis,
+// each against the other rod's axis (issue 10, hypothesis 4).
+enum class ContactRule { kClosestPoints, kSphereChain };
+
 struct Params {
   // Channel (MODEL.md §1). x ∈ [−Lx/2, Lx/2] between side walls, z ∈ [−Lz/2, Lz/2], open ends.
   double Lx = 55.0;                   // channel width [d]
@@ -46,6 +51,8 @@ struct Params {
   double nu_cw = 0.0;                 // rod–wall Coulomb friction coefficient [1]
   double alpha = 0.5;                 // exponent of δ in the normal damping term [1]
   bool growth_velocity_in_contacts = true;  // include a_g s u in the contact-point velocity
+  ContactRule contact_rule = ContactRule::kClosestPoints;  // rod–rod contact rule
+  double contact_sphere_spacing = 0.25;  // sphere_chain: largest gap between sphere centres [d]
 
   // Drag and inertia (MODEL.md §1, §5).
   double mu = 0.1;                    // Stokes drag per unit mass [1/time]

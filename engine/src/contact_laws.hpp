@@ -3,12 +3,15 @@
 
 #include "rods/contact_law.hpp"
 #include "rods/params.hpp"
+#include "rods/sphere_chain.hpp"
 
 namespace rods {
 
 struct ContactLaws {
   ContactLaw rod;   // rod–rod, friction ν_cc
   ContactLaw wall;  // rod–wall, friction ν_cw
+  ContactRule rod_rule = ContactRule::kClosestPoints;  // where rod–rod contacts sit (MODEL.md §3)
+  double sphere_spacing = 0.0;  // sphere_chain: the largest gap between sphere centres [d]
 };
 
 // Overdamped, the normal damping is left out: with velocities F/(μ m) of the previous evaluation
@@ -16,7 +19,20 @@ struct ContactLaws {
 // substrate drag is the dissipation (MODEL.md §6).
 inline ContactLaws contact_laws(const Params& p) {
   const double gamma_n = p.overdamped ? 0.0 : p.gamma_n;
-  return {{p.k_n, gamma_n, p.gamma_t, p.nu_cc, p.alpha}, {p.k_n, gamma_n, p.gamma_t, p.nu_cw, p.alpha}};
+  return {{p.k_n, gamma_n, p.gamma_t, p.nu_cc, p.alpha},
+          {p.k_n, gamma_n, p.gamma_t, p.nu_cw, p.alpha},
+          p.contact_rule,
+          p.contact_sphere_spacing};
+}
+
+// The rod–rod contact of bodies i < j under the step's rule, from the closest points of their
+// axes, with the first moment of its forces about its point (zero for closest_points).
+inline ChainContact rod_contact_by_rule(const ContactBody& bi, const ContactBody& bj,
+                                        const ClosestPoints& cp, const ContactLaws& laws) {
+  if (laws.rod_rule == ContactRule::kSphereChain) {
+    return sphere_chain_contact(bi, bj, cp, laws.rod, laws.sphere_spacing);
+  }
+  return {contact_at(bi, bj, cp, laws.rod), {}};
 }
 
 }  // namespace rods

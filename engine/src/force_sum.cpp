@@ -8,13 +8,15 @@ namespace rods {
 
 SumStats sum_forces(const Params& params, const ContactLaw& wall_law, const SecondKick& kick,
                     const std::vector<ContactBody>& bodies, const NeighbourList& neighbours,
-                    const std::vector<RodContact>& contacts, RodStore& r, VirialField* virial) {
+                    const std::vector<RodContact>& contacts,
+                    const std::vector<ContactMoment>& moments, RodStore& r, VirialField* virial) {
   const std::size_t n = r.size();
   const double half_width = 0.5 * params.Lx;
   const double mu = params.mu;
   const bool rotational_drag = params.rotational_drag;
   const bool overdamped = params.overdamped;
   const bool record_virial = virial != nullptr;
+  const ContactMoment* spread = moments.empty() ? nullptr : moments.data();
   if (record_virial) virial->resize(n);
   double max_overlap = 0.0;
   std::int64_t non_finite = 0;
@@ -42,6 +44,18 @@ SumStats sum_forces(const Params& params, const ContactLaw& wall_law, const Seco
         wxz += arm.x * f.z;
         wzx += arm.z * f.x;
         wzz += arm.z * f.z;
+      }
+      if (spread == nullptr) continue;
+      // The sub-contacts' forces about the contact point p: rod i gets (p − r_i)×F + M_xz − M_zx
+      // and (p − r_i)⊗F + M, rod j the same with −F and −M (rods/sphere_chain.hpp).
+      const ContactMoment& m = spread[static_cast<std::size_t>(pair[k])];
+      const double sign = i < j ? 1.0 : -1.0;
+      torque += sign * (m.xz - m.zx);
+      if (record_virial) {
+        wxx += sign * m.xx;
+        wxz += sign * m.xz;
+        wzx += sign * m.zx;
+        wzz += sign * m.zz;
       }
     }
     double wall_fx = 0.0;

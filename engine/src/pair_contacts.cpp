@@ -47,11 +47,15 @@ constexpr std::size_t kPrefetchAhead = 4;
 }  // namespace
 
 PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, NeighbourList& neighbours,
-                                 const ContactLaw& law, int threads,
-                                 std::vector<RodContact>& contacts) {
+                                 const ContactLaws& laws, int threads,
+                                 std::vector<RodContact>& contacts,
+                                 std::vector<ContactMoment>& moments) {
   const std::size_t n = bodies.size();
   neighbours.refresh_pair_index(threads);
   contacts.resize(neighbours.pair_count());
+  const bool chain = laws.rod_rule == ContactRule::kSphereChain;
+  moments.resize(chain ? neighbours.pair_count() : 0);
+  const ContactLaw& law = laws.rod;
   double max_overlap = 0.0;
   std::int64_t crossings = 0;
   std::int64_t candidates = 0;
@@ -86,6 +90,16 @@ PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, Neighbo
         max_overlap = std::max(max_overlap, c.overlap);
         if (c.crossing) crossings += 1;
       };
+      // The contact of a pair whose axes have the closest points cp, under the step's rule.
+      auto evaluate = [&](std::int32_t k, const ContactBody& bj, const ClosestPoints& cp) {
+        if (!chain) {
+          store(k, contact_at(bi, bj, cp, law));
+          return;
+        }
+        const ChainContact c = sphere_chain_contact(bi, bj, cp, law, laws.sphere_spacing);
+        moments[static_cast<std::size_t>(pair[k])] = c.moment;
+        store(k, c.contact);
+      };
       if (kernel != nullptr) {
         // Every pair slot first reads "not touching"; the kernel's hits overwrite theirs.
         for (std::int32_t k = first; k < count; ++k) contacts[static_cast<std::size_t>(pair[k])] = {};
@@ -94,13 +108,17 @@ PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, Neighbo
         for (int h = 0; h < found; ++h) {
           const std::int32_t k = first + hits[h].k;
           const ContactBody& bj = bodies[static_cast<std::size_t>(partners[k])];
-          store(k, hits[h].scalar != 0 ? rod_contact(bi, bj, law)
-                                       : contact_at(bi, bj, closest_points_of(hits[h]), law));
+          evaluate(k, bj, hits[h].scalar != 0 ? closest_points(segment_of(bi), segment_of(bj))
+                                              : closest_points_of(hits[h]));
         }
       } else {
         for (std::int32_t k = first; k < count; ++k) {
           const ContactBody& bj = bodies[static_cast<std::size_t>(partners[k])];
-          store(k, axes_may_be_within(bi, bj, 1.0) ? rod_contact(bi, bj, law) : RodContact{});
+          if (axes_may_be_within(bi, bj, 1.0)) {
+            evaluate(k, bj, closest_points(segment_of(bi), segment_of(bj)));
+          } else {
+            store(k, RodContact{});
+          }
         }
       }
     }

@@ -14,7 +14,7 @@ namespace rods {
 namespace {
 
 using Field = std::variant<double Params::*, std::int64_t Params::*, bool Params::*,
-                           MassModel Params::*>;
+                           MassModel Params::*, ContactRule Params::*>;
 
 struct Entry {
   ParamSpec spec;
@@ -72,6 +72,11 @@ const auto& entries() {
     {.spec = {.name = "nu_cw", .type = ParamType::kReal, .unit = "1", .description = "rod-wall Coulomb friction coefficient", .min = 0.0, .max = 10.0, .live = true}, .field = &Params::nu_cw},
     {.spec = {.name = "alpha", .type = ParamType::kReal, .unit = "1", .description = "exponent of the overlap in the normal damping term (1/2 or 1 in the literature)", .min = 0.0, .max = 2.0, .live = true}, .field = &Params::alpha},
     {.spec = {.name = "growth_velocity_in_contacts", .type = ParamType::kBool, .unit = "", .description = "include the growth velocity a_g s u in the contact-point velocity", .min = 0, .max = 1, .live = true}, .field = &Params::growth_velocity_in_contacts},
+    // The rod-rod contact rule (MODEL.md §3; issue 10, hypothesis 4). Live: nothing is cached
+    // from it (the pair filter's reach is d for both), and a change steps the force of a
+    // side-by-side pair by about the factor (w/s + 1) at fixed overlap, like a live k_n change.
+    {.spec = {.name = "contact_rule", .type = ParamType::kEnum, .unit = "", .description = "rod-rod contact: closest_points (one virtual sphere at the closest points of the two axes, the midpoint of the overlap for near-parallel axes) or sphere_chain (a line of virtual spheres along each axis, each against the other rod's axis, weight 1/2 each way)", .min = 0, .max = 1, .live = true, .choices = {"closest_points", "sphere_chain"}}, .field = &Params::contact_rule},
+    {.spec = {.name = "contact_sphere_spacing", .type = ParamType::kReal, .unit = "d", .description = "sphere_chain: the largest spacing of the virtual sphere centres along an axis (n = ceil(2h/spacing) + 1 spheres from cap centre to cap centre); unused by closest_points", .min = 0.05, .max = 1.0, .live = true}, .field = &Params::contact_sphere_spacing},
     // Drag and inertia (MODEL.md §1, §5).
     {.spec = {.name = "mu", .type = ParamType::kReal, .unit = "1/time", .description = "Stokes drag per unit mass", .min = 0.0, .max = 1e4, .live = true}, .field = &Params::mu},
     {.spec = {.name = "rotational_drag", .type = ParamType::kBool, .unit = "", .description = "apply the rotational drag -mu I omega", .min = 0, .max = 1, .live = true}, .field = &Params::rotational_drag},
@@ -213,8 +218,9 @@ ParamValue get_param(const Params& params, std::string_view name) {
   return std::visit(
       [&](auto member) -> ParamValue {
         using M = std::decay_t<decltype(params.*member)>;
-        if constexpr (std::is_same_v<M, MassModel>) {
-          return std::string(e.spec.choices[params.*member == MassModel::kLine ? 0 : 1]);
+        if constexpr (std::is_enum_v<M>) {
+          // An enum's choices are listed in the order of its enumerators.
+          return std::string(e.spec.choices[static_cast<std::size_t>(params.*member)]);
         } else {
           return params.*member;
         }
@@ -258,7 +264,7 @@ void set_param(Params& params, std::string_view name, const ParamValue& value) {
           if (s == nullptr) throw_type(spec, value);
           for (std::size_t k = 0; k < spec.choices.size(); ++k) {
             if (spec.choices[k] == *s) {
-              params.*member = k == 0 ? MassModel::kLine : MassModel::kVolume;
+              params.*member = static_cast<M>(k);
               return;
             }
           }

@@ -26,20 +26,23 @@ std::string describe_step_failure(const Params& params, const RodStore& r,
   }
   msg << "overlap " << max_overlap << " d exceeds max_overlap = " << params.max_overlap
       << " between";
-  const ContactLaw law = contact_laws(params).rod;
+  const ContactLaws laws = contact_laws(params);
   int listed = 0;
   for (std::size_t i = 0; i < r.size() && listed < 4; ++i) {
     for (std::int32_t k = 0; k < neighbours.partner_count(i); ++k) {
       const auto j = static_cast<std::size_t>(neighbours.partners(i)[k]);
       if (j <= i) continue;
-      const RodContact c = rod_contact(bodies[i], bodies[j], law);
+      const RodContact c =
+          rod_contact_by_rule(bodies[i], bodies[j],
+                              closest_points(segment_of(bodies[i]), segment_of(bodies[j])), laws)
+              .contact;
       if (c.touching && c.overlap > params.max_overlap) {
         msg << " rods " << r.id[i] << " and " << r.id[j] << " (delta " << c.overlap << ")";
         ++listed;
       }
     }
     for (double s : {bodies[i].h, -bodies[i].h}) {
-      const WallContact w = wall_contact(bodies[i], s, 0.5 * params.Lx, law);
+      const WallContact w = wall_contact(bodies[i], s, 0.5 * params.Lx, laws.wall);
       if (w.touching && w.overlap > params.max_overlap) {
         msg << " rod " << r.id[i] << " and a side wall (delta " << w.overlap << ")";
         ++listed;

@@ -33,6 +33,7 @@ struct World::Impl {
   std::vector<ContactBody> bodies;        // (n) hot copy, rebuilt in kick_drift_grow
   GrowthFactors growth;                   // (n) e^{a_g dt}
   std::vector<RodContact> pair_contacts;  // (pair_count) see NeighbourList::pair_index
+  std::vector<ContactMoment> pair_moments;  // (pair_count) under sphere_chain, else empty
   VirialField virial;                     // (n) on sampling steps
   Observables latest;
   std::vector<RodEvent> events;           // of the last step (for the recorder's lineage)
@@ -89,10 +90,11 @@ struct World::Impl {
   // in one parallel loop; then the safety check
   // (a failure leaves the state part-way through the step, see SimulationError).
   void forces(const ContactLaws& laws, bool record_virial, bool kick) {
-    const PairStats pairs =
-        evaluate_pair_contacts(bodies, neighbours, laws.rod, threads(), pair_contacts);
-    const SumStats sums = sum_forces(params, laws.wall, SecondKick(params, kick), bodies, neighbours,
-                                     pair_contacts, state.rods, record_virial ? &virial : nullptr);
+    const PairStats pairs = evaluate_pair_contacts(bodies, neighbours, laws, threads(),
+                                                   pair_contacts, pair_moments);
+    const SumStats sums =
+        sum_forces(params, laws.wall, SecondKick(params, kick), bodies, neighbours, pair_contacts,
+                   pair_moments, state.rods, record_virial ? &virial : nullptr);
     const std::int64_t non_finite = sums.non_finite;
     state.crossing_contacts += pairs.crossings;
     timings.candidates += pairs.candidates;

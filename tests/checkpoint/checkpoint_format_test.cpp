@@ -116,6 +116,7 @@ TEST(CheckpointFormat, ChangedParametersRoundTripTogether) {
   p.a = 1.25; p.ell0 = 3.5; p.growth_rate_cv = 0.05; p.division_length_cv = 0.15;
   p.division_kick = 0.01; p.k_n = 1.5e6; p.gamma_n = 200.5; p.gamma_t = 190.25;
   p.nu_cc = 0.1; p.nu_cw = 0.2; p.alpha = 1.0; p.growth_velocity_in_contacts = false;
+  p.contact_rule = ContactRule::kSphereChain; p.contact_sphere_spacing = 0.3;
   p.mu = 0.123456789012345678; p.rotational_drag = false; p.mass_model = MassModel::kVolume;
   p.dt = 1.0e-4; p.max_overlap = 0.25; p.neighbour_skin = 0.75; p.N0 = 12;
   p.seed = 1234567890123LL; p.sample_interval = 0.2; p.stress_grid_nx = 7;
@@ -441,6 +442,7 @@ TEST(CheckpointFixture, Version1StillLoadsWithItsHash) {
   EXPECT_FALSE(ckpt.params.division_kick_about_inner_cap);
   EXPECT_EQ(ckpt.params.division_kick_room, kUnlimitedKickRoom);
   EXPECT_EQ(ckpt.params.division_spin, 0.0);
+  EXPECT_EQ(ckpt.params.contact_rule, ContactRule::kClosestPoints);  // also written before it existed
   // And it is a state the engine accepts and runs on.
   World world(ckpt.params, std::move(ckpt.state));
   world.run_steps(100);

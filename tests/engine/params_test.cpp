@@ -118,6 +118,19 @@ TEST(Params, SyntaxErrorNamesTheLine) {
   EXPECT_NE(msg.find("bad.toml:2"), std::string::npos) << msg;
 }
 
+TEST(Params, ContactRuleIsAChoiceAndOlderFilesKeepClosestPoints) {
+  EXPECT_EQ(Params{}.contact_rule, ContactRule::kClosestPoints);
+  EXPECT_EQ(Params{}.contact_sphere_spacing, 0.25);
+  EXPECT_EQ(params_absent_from_older_files().contact_rule, ContactRule::kClosestPoints);
+  const Params p = params_from_toml("contact_rule = \"sphere_chain\"\ncontact_sphere_spacing = 0.1\n",
+                                    "test.toml");
+  EXPECT_EQ(p.contact_rule, ContactRule::kSphereChain);
+  EXPECT_EQ(p.contact_sphere_spacing, 0.1);
+  EXPECT_EQ(get_param(p, "contact_rule"), ParamValue{std::string("sphere_chain")});
+  expect_errors_hold({{"contact_rule = \"spheres\"\n", {"'contact_rule'", "closest_points | sphere_chain"}},
+                      {"contact_sphere_spacing = 0.01\n", {"'contact_sphere_spacing'", "[0.05, 1]"}}});
+}
+
 TEST(Params, OnlyModelChoicesAreFrozenAtRunTime) {
   for (const char* frozen : {"Lx", "Lz", "N0", "seed", "length_includes_caps", "mass_model"}) {
     ASSERT_NE(find_param_spec(frozen), nullptr);
