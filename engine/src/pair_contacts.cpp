@@ -44,17 +44,14 @@ ClosestPoints closest_points_of(const CandidateHit& h) {
 // at ~30 ns of work per contact.
 constexpr std::size_t kPrefetchAhead = 4;
 
-}  // namespace
-
-PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, NeighbourList& neighbours,
-                                 const ContactLaws& laws, int threads,
-                                 std::vector<RodContact>& contacts,
-                                 std::vector<ContactMoment>& moments) {
+// The loop over every rod's pairs, compiled once per contact rule so that the default
+// (closest_points) loop carries no trace of the other.
+template <ContactRule kRule>
+PairStats evaluate_with_rule(const std::vector<ContactBody>& bodies, NeighbourList& neighbours,
+                             const ContactLaws& laws, int threads,
+                             std::vector<RodContact>& contacts,
+                             std::vector<ContactMoment>& moments) {
   const std::size_t n = bodies.size();
-  neighbours.refresh_pair_index(threads);
-  contacts.resize(neighbours.pair_count());
-  const bool chain = laws.rod_rule == ContactRule::kSphereChain;
-  moments.resize(chain ? neighbours.pair_count() : 0);
   const ContactLaw& law = laws.rod;
   double max_overlap = 0.0;
   std::int64_t crossings = 0;
@@ -92,13 +89,13 @@ PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, Neighbo
       };
       // The contact of a pair whose axes have the closest points cp, under the step's rule.
       auto evaluate = [&](std::int32_t k, const ContactBody& bj, const ClosestPoints& cp) {
-        if (!chain) {
+        if constexpr (kRule == ContactRule::kClosestPoints) {
           store(k, contact_at(bi, bj, cp, law));
-          return;
+        } else {
+          const ChainContact c = sphere_chain_contact(bi, bj, cp, law, laws.sphere_spacing);
+          moments[static_cast<std::size_t>(pair[k])] = c.moment;
+          store(k, c.contact);
         }
-        const ChainContact c = sphere_chain_contact(bi, bj, cp, law, laws.sphere_spacing);
-        moments[static_cast<std::size_t>(pair[k])] = c.moment;
-        store(k, c.contact);
       };
       if (kernel != nullptr) {
         // Every pair slot first reads "not touching"; the kernel's hits overwrite theirs.
@@ -108,8 +105,11 @@ PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, Neighbo
         for (int h = 0; h < found; ++h) {
           const std::int32_t k = first + hits[h].k;
           const ContactBody& bj = bodies[static_cast<std::size_t>(partners[k])];
-          evaluate(k, bj, hits[h].scalar != 0 ? closest_points(segment_of(bi), segment_of(bj))
-                                              : closest_points_of(hits[h]));
+          if (hits[h].scalar != 0) {
+            evaluate(k, bj, closest_points(segment_of(bi), segment_of(bj)));
+          } else {
+            evaluate(k, bj, closest_points_of(hits[h]));
+          }
         }
       } else {
         for (std::int32_t k = first; k < count; ++k) {
@@ -124,6 +124,24 @@ PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, Neighbo
     }
   }
   return {max_overlap, crossings, candidates, touching};
+}
+
+}  // namespace
+
+PairStats evaluate_pair_contacts(const std::vector<ContactBody>& bodies, NeighbourList& neighbours,
+                                 const ContactLaws& laws, int threads,
+                                 std::vector<RodContact>& contacts,
+                                 std::vector<ContactMoment>& moments) {
+  neighbours.refresh_pair_index(threads);
+  contacts.resize(neighbours.pair_count());
+  if (laws.rod_rule == ContactRule::kSphereChain) {
+    moments.resize(neighbours.pair_count());
+    return evaluate_with_rule<ContactRule::kSphereChain>(bodies, neighbours, laws, threads,
+                                                         contacts, moments);
+  }
+  moments.clear();
+  return evaluate_with_rule<ContactRule::kClosestPoints>(bodies, neighbours, laws, threads,
+                                                         contacts, moments);
 }
 
 }  // namespace rods
