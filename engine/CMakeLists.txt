@@ -50,7 +50,8 @@ target_link_libraries(rods-bench PRIVATE rods::engine rods::build_flags)
 # of files; the server and rods-bench link it.
 add_library(rods_recorder
   src/h5_file.cpp
-  src/recorder.cpp)
+  src/recorder.cpp
+  src/recorder_file.cpp)
 add_library(rods::recorder ALIAS rods_recorder)
 target_include_directories(rods_recorder
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

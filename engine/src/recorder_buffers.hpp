@@ -70,4 +70,38 @@ struct Frame {
   std::array<std::vector<double>, kRodColumns.size()> columns;
 };
 
+// Every row a block writes, by family, each beside the datasets it is appended to
+// (recorder_file.cpp creates those; recorder.cpp fills and writes the rows).
+struct SegmentBuffers {
+  // Observables, every sample (kCounts, kScalars).
+  TimeAxis sample_axis;
+  std::array<CountBuffer, kCounts.size()> counts;
+  std::array<SeriesBuffer, kScalars.size()> scalars;
+
+  // Fields, on their own cadence.
+  TimeAxis field_axis;
+  std::array<SeriesBuffer, 3> grid;        // xx, zz, xz: rows of nz × nx
+  std::array<SeriesBuffer, 2> profile;     // vz, vx: rows of bins
+  CountBuffer profile_count;
+  std::size_t grid_cells = 0, bins = 0;    // nz × nx, and bins: the width of a field row
+
+  // Rod snapshots (kRodColumns).
+  TimeAxis frame_axis;
+  RowDataset frame_id, frame_parent;
+  std::array<RowDataset, kRodColumns.size()> frame_columns;
+  std::vector<Frame> frames;               // frames[0, frames_used) are buffered; the rest spare
+  std::size_t frames_used = 0;
+
+  // Lineage: one row per rod that left.
+  RowDataset lineage_id, lineage_parent, lineage_birth, lineage_death, lineage_step, lineage_fate;
+  std::vector<std::int64_t> l_id, l_parent, l_step;
+  std::vector<double> l_birth, l_death;
+  std::vector<std::int8_t> l_fate;
+
+  // The journal of accepted commands, kJournalBytes per row.
+  TimeAxis journal_axis;
+  RowDataset journal_value;
+  std::vector<char> journal_text;
+};
+
 }  // namespace rods::recorder_detail

@@ -1,6 +1,7 @@
 // The layout of a recorder segment (rods/recorder.hpp, engine/RECORDING.md): what is recorded,
 // with each dataset's name, unit, shape after (T, N) and description, and the fill values and
-// chunk sizes. recorder.cpp creates the file from these tables and buffers rows into them.
+// chunk sizes. recorder_file.cpp creates the file from these tables; recorder.cpp buffers rows
+// into them.
 #pragma once
 
 #include <hdf5.h>
