@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
   bool print_config = false;
   std::string inspect_path;
   std::string max_walltime, walltime_margin;
+  // A decimal option >= 0 whose help shows its default.
+  const auto add_non_negative = [&app](const std::string& name, double& value, const std::string& help) {
+    rods::cli::add_checked_option(app, name, value, help, rods::cli::non_negative_decimal());
+  };
   app.set_version_flag("--version", std::string("rodd ") + std::string(rods::build_id()) + " (protocol " +
                                         std::to_string(rods::proto::kProtocolVersion) + ")");
   app.add_flag("--batch", batch, "run to --until without serving the protocol, then exit");
@@ -44,10 +48,8 @@ int main(int argc, char** argv) {
   app.add_option("--data-dir", batch_command.data_dir,
                  "directory of the run: run.toml, checkpoints/, the HDF5 record run-<k>.h5 "
                  "(created if needed)");
-  rods::cli::add_checked_option(app, "--autosave-every", batch_command.autosave_every,
-                                "simulation time between checkpoints in --data-dir (0: only at the end and on "
-                                "signals)",
-                                rods::cli::non_negative_decimal());
+  add_non_negative("--autosave-every", batch_command.autosave_every,
+                   "simulation time between checkpoints in --data-dir (0: only at the end and on signals)");
   rods::cli::add_checked_option(app, "--keep-checkpoints", batch_command.keep_checkpoints,
                                 "how many of the newest checkpoints to keep",
                                 CLI::Range(1, 1000000));
@@ -62,10 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--set", batch_command.set,
                  "TIME:NAME=VALUE: change a live parameter at the step boundary nearest TIME "
                  "(repeatable; stored in checkpoints)");
-  rods::cli::add_checked_option(app, "--record-flush-every", batch_command.record_flush_every_s,
-                                "wall seconds between writes of the HDF5 record at most (live readers lag by "
-                                "about this; every checkpoint also writes it)",
-                                rods::cli::non_negative_decimal());
+  add_non_negative("--record-flush-every", batch_command.record_flush_every_s,
+                   "wall seconds between writes of the HDF5 record at most (live readers lag by about "
+                   "this; every checkpoint also writes it)");
   app.add_option("--inspect-checkpoint", inspect_path,
                  "check a checkpoint file, print what it holds and exit (0, 65 damaged, 66 missing)");
   DaemonOptions daemon_options;

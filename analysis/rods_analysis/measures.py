@@ -293,6 +293,10 @@ def laminar_results(pairs: Sequence[Tuple[RunSpec, Run]], scale: Scale) -> List[
 
 @dataclass(frozen=True)
 class PressureResult:
+    """The local pressures at one μ, pooled over the long runs at that μ: the PDFs of P_x and
+    P_z over every cell and field, the power-law fits of their tails (None where none fits),
+    the continuum's central pressure p0 and the number of fields pooled."""
+
     mu: float
     px: pressure.PressurePdf
     pz: pressure.PressurePdf
@@ -407,6 +411,9 @@ def profile_results(pairs: Sequence[Tuple[RunSpec, Run]], scale: Scale) -> List[
 
 @dataclass(frozen=True)
 class ScatterSet:
+    """Q against the channel stress σ_xx^paper, σ_zz^paper at one μ: the samples in the windows
+    of its long runs, pooled and thinned to about ``max_points``."""
+
     mu: float
     q: np.ndarray
     sigma_xx: np.ndarray

@@ -161,7 +161,9 @@ TEST(Params, EveryNameReachesAFieldOfItsOwn) {
     EXPECT_EQ(get_param(p, spec.name), changed);
     EXPECT_NE(get_param(p, spec.name), get_param(defaults, spec.name));
     for (const ParamSpec& other : param_specs()) {
-      if (other.name != spec.name) EXPECT_EQ(get_param(p, other.name), get_param(defaults, other.name)) << other.name;
+      if (other.name != spec.name) {
+        EXPECT_EQ(get_param(p, other.name), get_param(defaults, other.name)) << other.name;
+      }
     }
   }
 }
