@@ -298,6 +298,7 @@ Params params_absent_from_older_files() {
   p.division_kick_about_inner_cap = false;
   p.division_kick_room = kUnlimitedKickRoom;
   p.division_spin = 0.0;
+  p.growth_arrest_overlap = 0.0;
   return p;
 }
 

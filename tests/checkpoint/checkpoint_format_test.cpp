@@ -441,6 +441,7 @@ TEST(CheckpointFixture, Version1StillLoadsWithItsHash) {
   EXPECT_FALSE(ckpt.params.division_kick_about_inner_cap);
   EXPECT_EQ(ckpt.params.division_kick_room, kUnlimitedKickRoom);
   EXPECT_EQ(ckpt.params.division_spin, 0.0);
+  EXPECT_EQ(ckpt.params.growth_arrest_overlap, 0.0);
   // And it is a state the engine accepts and runs on.
   World world(ckpt.params, std::move(ckpt.state));
   world.run_steps(100);
