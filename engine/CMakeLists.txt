@@ -2,6 +2,7 @@ configure_file(src/build_id.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp @ONL
 add_library(rods_engine
   ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp
   src/params.cpp
+  src/growth_arrest.cpp
   src/params_toml.cpp
   src/rod_store.cpp
   src/state_hash.cpp
@@ -51,7 +52,8 @@ target_link_libraries(rods-bench PRIVATE rods::engine rods::build_flags)
 # of files; the server and rods-bench link it.
 add_library(rods_recorder
   src/h5_file.cpp
-  src/recorder.cpp)
+  src/recorder.cpp
+  src/recorder_file.cpp)
 add_library(rods::recorder ALIAS rods_recorder)
 target_include_directories(rods_recorder
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

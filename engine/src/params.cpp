@@ -57,6 +57,7 @@ const auto& entries() {
     {.spec = {.name = "ell0", .type = ParamType::kReal, .unit = "d", .description = "mean birth length ℓ0 (mean division length 2ℓ0)", .min = 1.0, .max = 1e4, .live = true}, .field = &Params::ell0},
     {.spec = {.name = "growth_rate_cv", .type = ParamType::kReal, .unit = "1", .description = "coefficient of variation of the growth rate a_g", .min = 0.0, .max = 1.0, .live = true}, .field = &Params::growth_rate_cv},
     {.spec = {.name = "division_length_cv", .type = ParamType::kReal, .unit = "1", .description = "coefficient of variation of the division length ℓ_m", .min = 0.0, .max = 1.0, .live = true}, .field = &Params::division_length_cv},
+    {.spec = {.name = "growth_arrest_overlap", .type = ParamType::kReal, .unit = "d", .description = "a rod whose deepest overlap with another rod or a wall reaches this stops growing (growth rate a_g max(0, 1 - delta/this), the overlaps at the start of each step); 0 turns it off", .min = 0.0, .max = 1.0, .live = true}, .field = &Params::growth_arrest_overlap},
     // Division noise (MODEL.md §2).
     {.spec = {.name = "division_kick", .type = ParamType::kReal, .unit = "rad", .description = "half-width of the uniform angular kick given to each daughter (when > 0 it replaces division_kick_tip)", .min = 0.0, .max = 1.5707963267948966, .live = true}, .field = &Params::division_kick},
     {.spec = {.name = "division_kick_tip", .type = ParamType::kReal, .unit = "d", .description = "half-width of the sideways move of each daughter's outer tip at division, so the turn is asin(tip/(2h)) for a daughter of half-length h (short rods turn more); used when division_kick is 0", .min = 0.0, .max = 10.0, .live = true}, .field = &Params::division_kick_tip},
@@ -303,6 +304,7 @@ Params params_absent_from_older_files() {
   p.division_kick_about_inner_cap = false;
   p.division_kick_room = kUnlimitedKickRoom;
   p.division_spin = 0.0;
+  p.growth_arrest_overlap = 0.0;
   return p;
 }
 
