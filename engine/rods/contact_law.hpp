@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rods/contact_geometry.hpp"
+#include "rods/overlap_depth.hpp"
 #include "rods/vec2.hpp"
 
 namespace rods {
@@ -116,19 +117,13 @@ struct WallContact {
   Vec2 force;   // force on the rod
 };
 
-// Overlap of the virtual sphere at a cap centre E (axial coordinate s) with the side wall nearer
-// to it (MODEL.md §4): δ = d/2 − (Lx/2 − |E_x|); positive when touching.
-inline double wall_overlap(const ContactBody& b, double s, double half_width) {
-  return 0.5 - (half_width - std::fabs(b.x + s * b.ux));
-}
-
 // A cap centre E (axial coordinate s) against the side wall nearer to it (MODEL.md §4):
-// δ = wall_overlap, normal −sign(E_x) x̂, m_eff = m.
+// δ = d/2 − (Lx/2 − |E_x|) (rods/overlap_depth.hpp), normal −sign(E_x) x̂, m_eff = m.
 inline WallContact wall_contact(const ContactBody& b, double s, double half_width,
                                 const ContactLaw& law) {
   WallContact out;
   const Vec2 e{b.x + s * b.ux, b.z + s * b.uz};
-  const double delta = wall_overlap(b, s, half_width);
+  const double delta = sphere_wall_overlap(e.x, half_width);
   if (!(delta > 0.0)) return out;
   out.touching = true;
   out.overlap = delta;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "rods/contact_geometry.hpp"
+#include "rods/overlap_depth.hpp"
 
 namespace rods {
 
@@ -16,30 +16,28 @@ std::vector<double> deepest_overlaps(const Params& params, const std::vector<Con
   // another thread writes, so the result is the same for any thread count.
 #pragma omp parallel for schedule(static) num_threads(static_cast<int>(params.threads))
   for (std::size_t i = 0; i < n; ++i) {
-    const ContactBody& bi = bodies[i];
-    const Segment si = segment_of(bi);
-    double most = 0.0;
+    const Segment si = segment_of(bodies[i]);
+    double most = std::max(0.0, rod_wall_overlap(si, half_width));
     const std::int32_t* partners = neighbours.partners(i);
     for (std::int32_t k = 0; k < neighbours.partner_count(i); ++k) {
       const ContactBody& bj = bodies[static_cast<std::size_t>(partners[k])];
-      const ClosestPoints cp = closest_points(si, segment_of(bj));
-      if (cp.distance2 < 1.0) most = std::max(most, 1.0 - std::sqrt(cp.distance2));
+      most = std::max(most, capsule_overlap(si, segment_of(bj)));
     }
-    most = std::max({most, wall_overlap(bi, bi.h, half_width), wall_overlap(bi, -bi.h, half_width)});
     deepest[i] = most;
   }
   return deepest;
 }
 
-void arrest_growth(const Params& params, const RodStore& rods, const NeighbourList& neighbours,
-                   std::vector<ContactBody>& scratch, GrowthFactors& growth) {
+void step_growth_factors(const Params& params, const RodStore& rods,
+                         const NeighbourList& neighbours, std::vector<ContactBody>& scratch,
+                         GrowthFactors& growth) {
   const double arrest_at = params.growth_arrest_overlap;
   if (!(arrest_at > 0.0)) {
-    if (!growth.arrest.empty()) {
+    if (!growth.arrest.empty()) {  // an earlier arrest's factors: recompute them all
       growth.arrest.clear();
       growth.dt = -1.0;
-      growth.refresh(rods, params.dt);
     }
+    growth.refresh(rods, params.dt);
     return;
   }
   fill_bodies_at_rest(params, rods, scratch);

@@ -20,12 +20,14 @@ namespace rods {
 std::vector<double> deepest_overlaps(const Params& params, const std::vector<ContactBody>& bodies,
                                      const NeighbourList& neighbours);
 
-// Before the step's drift: with growth_arrest_overlap > 0, sets growth.arrest (n) to
-// max(0, 1 − δ/growth_arrest_overlap) for the overlaps δ at the step's starting positions, and
-// growth.factor to e^{a_g arrest dt}. The overlaps are a function of the state alone, so a run
-// restarted from a checkpoint arrests exactly the same rods. With the switch off it only undoes an
-// earlier arrest (growth.arrest emptied, the factors recomputed). `scratch` is overwritten.
-void arrest_growth(const Params& params, const RodStore& rods, const NeighbourList& neighbours,
-                   std::vector<ContactBody>& scratch, GrowthFactors& growth);
+// The step's growth factors, before its drift. With growth_arrest_overlap > 0: growth.arrest (n)
+// = max(0, 1 − δ/growth_arrest_overlap) for the overlaps δ at the step's starting positions and
+// growth.factor = e^{a_g arrest dt}, both for this step only. The overlaps are a function of the
+// state alone, so a run restarted from a checkpoint arrests exactly the same rods. With the switch
+// off: the plain factors e^{a_g dt} (GrowthFactors::refresh, cached between steps), after undoing
+// an earlier arrest. `scratch` is overwritten.
+void step_growth_factors(const Params& params, const RodStore& rods,
+                         const NeighbourList& neighbours, std::vector<ContactBody>& scratch,
+                         GrowthFactors& growth);
 
 }  // namespace rods

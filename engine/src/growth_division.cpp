@@ -9,6 +9,7 @@
 #include "random_stream.hpp"
 #include "rod_shape.hpp"
 #include "rods/contact_geometry.hpp"
+#include "rods/overlap_depth.hpp"
 
 namespace rods {
 namespace {
@@ -48,15 +49,8 @@ namespace {
 // Deepest overlap of a rod segment with any of the given segments or a side wall at
 // x = ±half_width (0 when nothing touches it; the wall overlap is MODEL.md §4's).
 double deepest_overlap(const Segment& rod, const std::vector<Segment>& others, double half_width) {
-  double deepest = 0.0;
-  for (double end : {-rod.half_length, rod.half_length}) {
-    const double x = rod.centre.x + end * rod.axis.x;
-    deepest = std::max(deepest, 0.5 - (half_width - std::fabs(x)));
-  }
-  for (const Segment& other : others) {
-    const double dist2 = closest_points(rod, other).distance2;
-    if (dist2 < 1.0) deepest = std::max(deepest, 1.0 - std::sqrt(dist2));
-  }
+  double deepest = std::max(0.0, rod_wall_overlap(rod, half_width));
+  for (const Segment& other : others) deepest = std::max(deepest, capsule_overlap(rod, other));
   return deepest;
 }
 

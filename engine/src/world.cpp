@@ -1,6 +1,6 @@
 // The step of MODEL.md §6 as a list of phases (DESIGN.md "The engine"), one file each:
-//   growth_arrest (when on) → kick_drift_grow → neighbour_list → pair_contacts (pair_filter, candidate_kernel, contact_law) →
-//   force_sum (second_kick per rod) →
+//   growth_arrest (the step's growth factors) → kick_drift_grow → neighbour_list →
+//   pair_contacts (pair_filter, candidate_kernel, contact_law) → force_sum (second_kick per rod) →
 //   division_outflow → observables.
 #include "rods/world.hpp"
 
@@ -66,9 +66,8 @@ struct World::Impl {
     const std::size_t n_before = state.rods.size();
     const ContactLaws laws = contact_laws(params);
     events.clear();
-    growth.refresh(state.rods, params.dt);
     { PhaseTimer timer(timings, PhaseTimings::kKickDrift);
-      arrest_growth(params, state.rods, neighbours, bodies, growth);
+      step_growth_factors(params, state.rods, neighbours, bodies, growth);
       kick_drift_grow(params, growth, state.rods, neighbours, bodies); }
     { PhaseTimer timer(timings, PhaseTimings::kNeighbours); update_neighbours(); }
     { PhaseTimer timer(timings, PhaseTimings::kForces); forces(laws, sample, /*kick=*/true); }
