@@ -29,6 +29,21 @@ struct Rod {
   double torque = 0;             // torque of the last evaluation [mass d²/time²]
 };
 
+// `column` becomes its rows[k], k = 0.. (ascending, so rows[k] ≥ k), followed by `more`. In
+// place: each kept row moves down over one already moved or dropped, and the leading rows that
+// stay where they are are not touched (at 5×10⁴ rods a rod divides every step, and a fresh copy
+// of every column per step cost more than the division itself). Used for the store's columns and
+// for every per-rod array that follows its order (growth factors, the carried virial).
+template <class T, class More>
+void keep_rows_then_append(std::vector<T>& column, const std::vector<std::size_t>& rows,
+                           const More& more) {
+  std::size_t k = 0;
+  while (k < rows.size() && rows[k] == k) ++k;
+  for (; k < rows.size(); ++k) column[k] = column[rows[k]];
+  column.resize(rows.size());
+  column.insert(column.end(), more.begin(), more.end());
+}
+
 struct RodStore {
   std::vector<std::int64_t> id;
   std::vector<std::int64_t> parent_id;
@@ -62,21 +77,12 @@ struct RodStore {
   void for_each_column(F&& f) const {
     std::apply([&](auto... column) { (f(this->*column), ...); }, kColumns);
   }
-  // This store keeps its rows[k], k = 0.. (ascending), followed by the rods of `extra`. In
-  // place: each kept row moves down over one already moved or dropped, and the leading rows
-  // that stay where they are are not touched (at 5×10⁴ rods a rod divides every step, and a
-  // fresh copy of every column per step cost more than the division itself).
+  // This store keeps its rows[k], k = 0.. (ascending), followed by the rods of `extra`, each
+  // column compacted in place (the free keep_rows_then_append above).
   void keep_rows_then_append(const std::vector<std::size_t>& rows, const RodStore& extra) {
-    std::size_t first_moved = 0;
-    while (first_moved < rows.size() && rows[first_moved] == first_moved) ++first_moved;
     std::apply(
         [&](auto... column) {
-          auto keep = [&](auto& dst, const auto& more) {
-            for (std::size_t k = first_moved; k < rows.size(); ++k) dst[k] = dst[rows[k]];
-            dst.resize(rows.size());
-            dst.insert(dst.end(), more.begin(), more.end());
-          };
-          (keep(this->*column, extra.*column), ...);
+          (rods::keep_rows_then_append(this->*column, rows, extra.*column), ...);
         },
         kColumns);
   }

@@ -40,9 +40,7 @@ void carry_virial(VirialField& virial, const std::vector<std::size_t>& survivors
   std::vector<double> born(born_parent.size());
   auto carry = [&](std::vector<double>& column, double daughter_share) {
     for (std::size_t k = 0; k < born_parent.size(); ++k) born[k] = daughter_share * column[born_parent[k]];
-    for (std::size_t k = 0; k < survivors.size(); ++k) column[k] = column[survivors[k]];
-    column.resize(survivors.size());
-    column.insert(column.end(), born.begin(), born.end());
+    keep_rows_then_append(column, survivors, born);
   };
   carry(virial.x, 1.0);
   carry(virial.z, 1.0);
@@ -111,10 +109,9 @@ void divide_and_remove(const Params& params, WorldState& state, GrowthFactors& g
     }
   }
   r.keep_rows_then_append(survivors, born);
-  std::vector<double>& factor = growth.factor;  // compacted the same way, in place
-  for (std::size_t k = 0; k < survivors.size(); ++k) factor[k] = factor[survivors[k]];
-  factor.resize(survivors.size());
-  for (std::size_t k = 0; k < born.size(); ++k) factor.push_back(std::exp(born.growth_rate[k] * params.dt));
+  std::vector<double> born_factor(born.size());
+  for (std::size_t k = 0; k < born.size(); ++k) born_factor[k] = std::exp(born.growth_rate[k] * params.dt);
+  keep_rows_then_append(growth.factor, survivors, born_factor);
   if (virial.x.size() == n) carry_virial(virial, survivors, born_parent);
   neighbours.remap(new_index, first, second, r.size());
 }
