@@ -29,11 +29,11 @@ from typing import Dict, List, Sequence, Tuple, Union
 
 # The engine's cost model for scheduling and time estimates: a full channel holds about one rod
 # per 1.36 ℓ0 of area (measured: 115 rods at ℓ0 = 4 in 25 × 25, 300 at ℓ0 = 1.5, 564 at ℓ0 = 4 in
-# 55 × 55), and one thread advances ~5.4×10⁶ rod-steps per second at dt = 2×10⁻⁴ (rods-bench's
-# rod_steps_per_s_1thread at commit e3bf39a on the 2-core VM: 5.4–5.5×10⁶ at load 3.1–4.5,
-# README "Performance"; 4.3×10⁶ at 23b92ed).
+# 55 × 55), and one thread advances ~6.8×10⁶ rod-steps per second at dt = 2×10⁻⁴ (rods-bench's
+# rod_steps_per_s_1thread at 3b5e974 on the 2-core VM: 6.84–6.86×10⁶ in a fast and a slow window
+# of the VM, README "Performance"; 5.4×10⁶ at e3bf39a, 4.3×10⁶ at 23b92ed).
 kAreaPerRodOverEll0 = 1.36
-kRodStepsPerSecond = 5.4e6
+kRodStepsPerSecond = 6.8e6
 kDefaultDt = 2.0e-4
 kDefaultChannel = 55.0  # the engine's default L_x = L_z, for a run whose params leave them out
 
