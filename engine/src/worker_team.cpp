@@ -10,8 +10,10 @@
 #include <chrono>
 #include <climits>
 #include <cstdint>
+#include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace rods {
@@ -160,6 +162,15 @@ class WorkerTeam {
     for (std::uint32_t seen; (seen = done_.value.load(std::memory_order_acquire)) != total;) {
       done_.wait_while_equal(seen);
     }
+    // Every part has finished, so no thread still uses the caller's context: only now may its
+    // frame unwind. The rethrown error is that of the lowest part that failed, as inline.
+    std::exception_ptr error;
+    {
+      const std::lock_guard<std::mutex> guard(error_mutex_);
+      error = std::exchange(error_, nullptr);
+      error_part_ = INT_MAX;
+    }
+    if (error) std::rethrow_exception(error);
   }
 
  private:
@@ -178,14 +189,28 @@ class WorkerTeam {
         if (part < 0) break;
         const std::size_t n = n_.load(std::memory_order_relaxed);
         const int parts = parts_.load(std::memory_order_relaxed);
-        body_.load(std::memory_order_relaxed)(context_.load(std::memory_order_relaxed),
-                                              part_begin(n, parts, part),
-                                              part_begin(n, parts, part + 1), part);
+        // A part that throws (std::bad_alloc, say) still counts as done, so the loop ends and
+        // the caller rethrows; a worker thread that let it escape would end the process.
+        try {
+          body_.load(std::memory_order_relaxed)(context_.load(std::memory_order_relaxed),
+                                                part_begin(n, parts, part),
+                                                part_begin(n, parts, part + 1), part);
+        } catch (...) {
+          keep_error(part, std::current_exception());
+        }
         if (done_.value.fetch_add(1, std::memory_order_acq_rel) + 1 ==
             static_cast<std::uint32_t>(parts)) {
           done_.wake_all();
         }
       }
+    }
+  }
+
+  void keep_error(int part, std::exception_ptr error) {
+    const std::lock_guard<std::mutex> guard(error_mutex_);
+    if (part < error_part_) {
+      error_part_ = part;
+      error_ = std::move(error);
     }
   }
 
@@ -214,6 +239,10 @@ class WorkerTeam {
   std::atomic<int> parts_{1};
   std::atomic<int> members_{1};
   std::atomic<bool> stopping_{false};
+  // The error of the loop's lowest failed part, rethrown by the caller.
+  std::mutex error_mutex_;
+  std::exception_ptr error_;
+  int error_part_ = INT_MAX;
   // Each on its own cache line: the workers spin on generation_, and every finished part
   // writes done_.
   alignas(64) WaitWord generation_;

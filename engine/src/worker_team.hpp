@@ -37,7 +37,10 @@ using PartBody = void (*)(void* context, std::size_t begin, std::size_t end, int
 // Runs body(context, begin, end, part) for part = 0 … parts − 1, where parts = part_count(threads,
 // n) and part p covers [n p / parts, n (p + 1) / parts), each on one of min(threads, parts)
 // threads. Returns after every part has finished. A call made while another thread's loop runs
-// on the team runs all parts on the calling thread (same results, as above).
+// on the team runs all parts on the calling thread (same results, as above). A part that throws
+// does not stop the others (in a call run inline the parts after it do not run); once all have
+// finished, run_parts rethrows the exception of the lowest part that threw, on the calling
+// thread, and the team stays usable.
 void run_parts(int threads, std::size_t n, PartBody body, void* context);
 
 // Parts per thread of a loop run on two or more threads: enough for the fast thread to take a

@@ -8,6 +8,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -96,6 +98,32 @@ TEST(WorkerTeam, LoopsFromTwoThreadsAtOnceBothCompleteCorrectly) {
   std::thread other(many_loops);
   many_loops();
   other.join();
+}
+
+TEST(WorkerTeam, AThrowingPartIsRethrownOnTheCallerAndTheTeamGoesOn) {
+  for (int threads : {1, 2, 3}) {
+    const std::size_t n = 240;
+    const int parts = part_count(threads, n);
+    std::vector<int> visits(n, 0);
+    auto loop = [&] {
+      for_parts(threads, n, [&](std::size_t begin, std::size_t end, int part) {
+        for (std::size_t i = begin; i < end; ++i) visits[i] += 1;
+        if (part == parts / 2 || part == parts - 1) {
+          throw std::runtime_error("part " + std::to_string(part));
+        }
+      });
+    };
+    try {
+      loop();
+      FAIL() << threads << " threads: expected the part's exception";
+    } catch (const std::runtime_error& e) {
+      // The lowest failing part's error, whichever thread ran it.
+      EXPECT_EQ(std::string(e.what()), "part " + std::to_string(parts / 2)) << threads << " threads";
+    }
+    // The other parts all ran, before and after the failing ones (one thread: the one part).
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(visits[i], 1) << "index " << i << ", " << threads;
+    expect_each_index_once(threads, n);  // the next loop runs normally
+  }
 }
 
 }  // namespace
