@@ -3,6 +3,7 @@ add_library(rods_engine
   src/growth_arrest.cpp
   src/params_toml.cpp
   src/rod_store.cpp
+  src/spatial_order.cpp
   src/state_hash.cpp
   src/division_load.cpp
   src/growth_division.cpp

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "rods/proto/json.hpp"
+#include "rods/spatial_order.hpp"
 
 namespace rods::server {
 namespace {
@@ -41,14 +42,20 @@ void capture_frame(const World& world, std::shared_ptr<const PressureSample> pre
   f.sigma_xx = o.sigma_paper.xx;
   f.sigma_zz = o.sigma_paper.zz;
   f.n_columns = o.n_columns;
+  // The rods by ascending id (the store is in spatial order, rods/spatial_order.hpp).
   const RodStore& r = s.rods;
-  f.id.assign(r.id.begin(), r.id.end());
-  f.x.assign(r.x.begin(), r.x.end());
-  f.z.assign(r.z.begin(), r.z.end());
-  f.theta.assign(r.theta.begin(), r.theta.end());
-  f.length.assign(r.length.begin(), r.length.end());
-  f.vx.assign(r.vx.begin(), r.vx.end());
-  f.vz.assign(r.vz.begin(), r.vz.end());
+  rows_by_id(r, f.rows);
+  auto gather = [&f](auto& out, const auto& column) {
+    out.resize(f.rows.size());
+    for (std::size_t k = 0; k < f.rows.size(); ++k) out[k] = column[f.rows[k]];
+  };
+  gather(f.id, r.id);
+  gather(f.x, r.x);
+  gather(f.z, r.z);
+  gather(f.theta, r.theta);
+  gather(f.length, r.length);
+  gather(f.vx, r.vx);
+  gather(f.vz, r.vz);
   f.pressures = std::move(pressures);
 }
 
@@ -57,10 +64,13 @@ std::shared_ptr<const PressureSample> sample_pressures(const World& world) {
   const RodStore& rods = world.state().rods;
   if (v.xx.size() != rods.size()) return nullptr;
   auto sample = std::make_shared<PressureSample>();
-  sample->ids = rods.id;
-  sample->pressure.resize(rods.size());
-  for (std::size_t i = 0; i < rods.size(); ++i) {
-    sample->pressure[i] = static_cast<float>(-0.5 * (v.xx[i] + v.zz[i]));
+  const std::vector<std::size_t> rows = rows_by_id(rods);  // ids ascend, as encode_frame merges
+  sample->ids.resize(rows.size());
+  sample->pressure.resize(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::size_t i = rows[k];
+    sample->ids[k] = rods.id[i];
+    sample->pressure[k] = static_cast<float>(-0.5 * (v.xx[i] + v.zz[i]));
   }
   return sample;
 }

@@ -45,6 +45,7 @@ struct FrameSource {
   std::vector<std::int64_t> id;                 // the rod columns, in id order
   std::vector<double> x, z, theta, length, vx, vz;
   std::shared_ptr<const PressureSample> pressures;  // of the latest sample; null before one
+  std::vector<std::size_t> rows;                // scratch: the store's rows by ascending id
 };
 
 // Copies what a frame of `world` shows into `into`, reusing its columns' memory: a frame every

@@ -89,7 +89,7 @@ inline constexpr double kCrossingDistance = 1e-9;
 
 // Rod–rod contact of MODEL.md §3 between bodies i and j (diameter d = 1) whose axes have the
 // closest points cp (closest_points(segment_of(bi), segment_of(bj))). Called with i the body of
-// lower id, so both rods of the pair get the same bits with opposite signs.
+// lower row index, so both rods of the pair get the same bits with opposite signs.
 inline RodContact contact_at(const ContactBody& bi, const ContactBody& bj, const ClosestPoints& cp,
                              const ContactLaw& law) {
   RodContact out;

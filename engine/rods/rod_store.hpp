@@ -1,8 +1,11 @@
-// The rods as structure-of-arrays, always sorted by stable id (MODEL.md §1).
+// The rods as structure-of-arrays (MODEL.md §1), in the row order of rods/spatial_order.hpp.
 //
-// Ids are never reused and daughters take fresh, larger ids, so appending daughters and
-// compacting out removed rods keeps the order: storage order *is* id order. Every sum over rods
-// therefore runs in a canonical order, and the state hash and checkpoints need no sort.
+// Between two spatial sorts the order only changes by compaction: removed rods drop out and the
+// others keep their order, daughters are appended. With the sort off (spatial_sort_interval 0)
+// ids are never reused and daughters take fresh, larger ids, so storage order is id order. Either
+// way every sum over rods runs in the store's order, which is part of the state: the state hash
+// and checkpoints take the rows as they are, and readers that want ids ascending use
+// rows_by_id.
 #pragma once
 
 #include <algorithm>
@@ -42,6 +45,15 @@ void keep_rows_then_append(std::vector<T>& column, const std::vector<std::size_t
   for (; k < rows.size(); ++k) column[k] = column[rows[k]];
   column.resize(rows.size());
   column.insert(column.end(), more.begin(), more.end());
+}
+
+// `column` becomes its column[order[k]], k = 0..; order is a permutation of the rows (the
+// spatial sort, rods/spatial_order.hpp).
+template <class T>
+void permute_rows(std::vector<T>& column, const std::vector<std::size_t>& order) {
+  std::vector<T> moved(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) moved[k] = column[order[k]];
+  column.swap(moved);
 }
 
 struct RodStore {
@@ -85,6 +97,11 @@ struct RodStore {
           (rods::keep_rows_then_append(this->*column, rows, extra.*column), ...);
         },
         kColumns);
+  }
+
+  // Every column reordered to its rows order[k], k = 0.. (a permutation of the rows).
+  void permute(const std::vector<std::size_t>& order) {
+    for_each_column([&](auto& column) { rods::permute_rows(column, order); });
   }
 
   void resize(std::size_t n) {

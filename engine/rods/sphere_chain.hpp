@@ -34,7 +34,7 @@ std::int64_t chain_sphere_count(double h, double spacing);
 // −h and h at the two ends (so an end sphere is bit for bit the clamped closest point), 0 for n = 1.
 double chain_sphere_position(std::int64_t k, std::int64_t n, double h);
 
-// The sphere_chain contact between bodies i and j (i the lower id, as for contact_at), given the
+// The sphere_chain contact between bodies i and j (i the lower row index, as for contact_at), given the
 // closest points cp of their axes: the pair touches only if cp.distance2 < d² (no sphere on an
 // axis comes nearer the other axis than the axes do), and cp's midpoint is the reference point p.
 // Each sub-contact is contact_at (rods/contact_law.hpp) with the sphere centre as one closest

@@ -11,7 +11,7 @@
 namespace rods {
 
 struct WorldState {
-  RodStore rods;                       // sorted by id
+  RodStore rods;                       // in the row order of rods/spatial_order.hpp
 
   std::int64_t step = 0;               // steps taken since t = 0
   double time = 0.0;                   // simulation time [time]
@@ -40,7 +40,7 @@ struct WorldState {
   }
 };
 
-// XXH3-64 over the canonical, id-sorted state (rods, then counters), as 16 hex digits.
+// XXH3-64 over the state as stored (rods in row order, then counters), as 16 hex digits.
 std::uint64_t state_hash(const WorldState& state);
 std::string hash_hex(std::uint64_t hash);
 

@@ -1,5 +1,6 @@
 #include "division_outflow.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "growth_division.hpp"
@@ -64,8 +65,13 @@ void divide_and_remove(const Params& params, WorldState& state, GrowthFactors& g
       rows_where(static_cast<int>(params.threads), n,
                  [&](std::size_t i) { return divides(i) || std::fabs(r.z[i]) > L; });
   if (leaving.empty()) return;
+  // Parents divide, and rods leave, in id order: daughters' ids (and so their random draws) do
+  // not depend on the store's row order (rods/spatial_order.hpp), and the events keep the order
+  // world.hpp documents. In id order already when the store is (spatial sort off).
+  std::vector<std::size_t> by_id = leaving;
+  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return r.id[a] < r.id[b]; });
   std::vector<std::size_t> dividing;
-  for (std::size_t i : leaving) {
+  for (std::size_t i : by_id) {
     if (divides(i)) dividing.push_back(i);
   }
   const double t_new = state.time;
@@ -92,7 +98,7 @@ void divide_and_remove(const Params& params, WorldState& state, GrowthFactors& g
   std::vector<std::size_t> survivors;
   survivors.reserve(n);
   auto exit_fate = [&](double z) { return z > 0 ? RodEvent::kExitedHigh : RodEvent::kExitedLow; };
-  for (std::size_t i : leaving) {
+  for (std::size_t i : by_id) {
     if (divides(i) || !exits(r.z[i])) continue;
     events.push_back({r.id[i], r.parent_id[i], r.birth_time[i], exit_fate(r.z[i])});
   }

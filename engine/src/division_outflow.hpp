@@ -1,6 +1,6 @@
 // Phases 4 and 5 of the step (MODEL.md §2, §4): division, then outflow through the open ends, in
-// one compaction that keeps the store sorted by id (survivors in order, daughters appended with
-// fresh ids in parent order) and carries every per-rod buffer of the World along.
+// one compaction that keeps the store's order (survivors in order, daughters appended with fresh
+// ids in their parents' id order) and carries every per-rod buffer of the World along.
 #pragma once
 
 #include <vector>

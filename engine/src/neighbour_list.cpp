@@ -262,8 +262,9 @@ void NeighbourList::remap(const std::vector<std::int32_t>& new_index,
   constexpr std::int32_t kNoSlot = -1;
   const std::size_t n_old = count_.size();
   auto stays = [&](std::size_t j) { return new_index[j] >= 0; };
-  // Daughters' indices are above every survivor's and ascend with the parent's old index, first
-  // before second: appending them after the survivors keeps a row sorted.
+  // Daughters' indices are above every survivor's (first before second), so they go after the
+  // survivors in a row, sorted among themselves: they ascend with their parents' ids, which
+  // need not be the parents' row order (rods/spatial_order.hpp).
   auto append_daughters = [&](std::size_t j, std::vector<Entry>& out) {
     if (first_daughter[j] >= 0) out.push_back({first_daughter[j], kNoSlot});
     if (second_daughter[j] >= 0) out.push_back({second_daughter[j], kNoSlot});
@@ -328,6 +329,8 @@ void NeighbourList::remap(const std::vector<std::int32_t>& new_index,
     }
     count_[row] = kept;
     if (!tail.empty()) {
+      std::sort(tail.begin(), tail.end(),
+                [](const Entry& a, const Entry& b) { return a.partner < b.partner; });
       ensure_capacity(static_cast<std::size_t>(kept) + tail.size());
       for (const Entry& e : tail) {
         const std::size_t to = row * capacity_ + static_cast<std::size_t>(count_[row]++);

@@ -1,7 +1,7 @@
 // Verlet neighbour lists with a skin and per-rod partial rebuilds.
 //
 // Contract: at every force evaluation, each pair of rods whose axes are closer than d is listed
-// (in both rods' lists, sorted by index = id order). Lists may hold extra pairs; forces do not
+// (in both rods' lists, sorted by row index). Lists may hold extra pairs; forces do not
 // depend on them, so a list rebuilt after a restart gives the same trajectory bit for bit.
 //
 // Why partial rebuilds: in the channel the flow is v_z ≈ a z, so rods near the open ends move

@@ -94,7 +94,8 @@ PairStats evaluate_with_rule(const std::vector<ContactBody>& bodies, NeighbourLi
       const ContactBody& bi = bodies[i];
       const std::int32_t* partners = neighbours.partners(i);
       const std::int32_t count = neighbours.partner_count(i);
-      // Storage is in id order, so partners are scattered in memory: fetch the partners of a
+      // Between spatial sorts daughters and drifting rods scatter the partners in memory, and in
+      // id order (sort off) they are scattered throughout: fetch the partners of a
       // rod a few iterations ahead while this one computes (hides the cache misses that
       // dominate at 10⁴–10⁵ rods; no effect on results).
       if (i + kPrefetchAhead < n) {

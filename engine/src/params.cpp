@@ -96,6 +96,9 @@ const auto& entries() {
     {.spec = {.name = "dt", .type = ParamType::kReal, .unit = "time", .description = "integration time step", .min = 0.0, .max = 1e-2, .min_exclusive = true, .live = true}, .field = &Params::dt},
     {.spec = {.name = "max_overlap", .type = ParamType::kReal, .unit = "d", .description = "safety bound on any overlap; beyond it the run stops (above 0.5 the rods are more than half inside each other: for soft-contact studies only; axes that cross, delta = 1, always stop)", .min = 0.0, .max = 0.95, .min_exclusive = true, .live = true}, .field = &Params::max_overlap},
     {.spec = {.name = "neighbour_skin", .type = ParamType::kReal, .unit = "d", .description = "Verlet-list skin (performance only; results do not depend on it)", .min = 0.0, .max = 10.0, .min_exclusive = true, .live = true}, .field = &Params::neighbour_skin},
+    // The store's row order (rods/spatial_order.hpp): which rows a thread's parts hold. It
+    // changes the order of every sum, so the last bits of a trajectory, never its physics.
+    {.spec = {.name = "spatial_sort_interval", .type = ParamType::kInt, .unit = "steps", .description = "steps between sorts of the rods' storage by position (z slabs, then x), so each thread's rods and their neighbours are mostly its own; the trajectory is the same for any thread count and across restart, and differs from another interval's only in the rounding of sums; 0: never sort (rows stay in id order)", .min = 0.0, .max = 1e9, .live = true}, .field = &Params::spatial_sort_interval},
     // Initial condition (MODEL.md §7).
     {.spec = {.name = "N0", .type = ParamType::kInt, .unit = "", .description = "number of rods at t = 0", .min = 0.0, .max = 1e6, .live = false}, .field = &Params::N0},
     {.spec = {.name = "seed", .type = ParamType::kInt, .unit = "", .description = "seed of every random draw", .min = 0.0, .max = kMaxSeed, .live = false}, .field = &Params::seed},

@@ -18,6 +18,7 @@
 #include "recorder_buffers.hpp"
 #include "recorder_file.hpp"
 #include "recorder_layout.hpp"
+#include "rods/spatial_order.hpp"
 
 namespace rods {
 namespace {
@@ -98,24 +99,29 @@ struct Recorder::Impl {
     fr.step = s.step;
     fr.time = s.time;
     fr.n = n;
-    fr.id.assign(r.id.begin(), r.id.end());
-    fr.parent_id.assign(r.parent_id.begin(), r.parent_id.end());
+    // Rods by ascending id, as the file promises (recorder.hpp), whatever the store's order.
+    const std::vector<std::size_t> rows = rows_by_id(r);
+    fr.id.resize(n);
+    fr.parent_id.resize(n);
     for (std::size_t k = 0; k < kRodColumns.size(); ++k) fr.columns[k].resize(n * components(kRodColumns[k]));
     const RodVirial w = world.rod_virial();
     const bool have_virial = w.xx.size() == n;
-    for (std::size_t i = 0; i < n; ++i) {
-      fr.columns[0][2 * i] = r.x[i];
-      fr.columns[0][2 * i + 1] = r.z[i];
-      fr.columns[1][2 * i] = std::cos(r.theta[i]);
-      fr.columns[1][2 * i + 1] = std::sin(r.theta[i]);
-      fr.columns[2][2 * i] = r.vx[i];
-      fr.columns[2][2 * i + 1] = r.vz[i];
-      fr.columns[3][i] = r.length[i];
-      fr.columns[4][i] = r.omega[i];
-      fr.columns[5][i] = r.growth_rate[i];
-      fr.columns[6][i] = r.division_length[i];
-      fr.columns[7][i] = r.birth_time[i];
-      double* v = &fr.columns[8][4 * i];
+    for (std::size_t out = 0; out < n; ++out) {
+      const std::size_t i = rows[out];
+      fr.id[out] = r.id[i];
+      fr.parent_id[out] = r.parent_id[i];
+      fr.columns[0][2 * out] = r.x[i];
+      fr.columns[0][2 * out + 1] = r.z[i];
+      fr.columns[1][2 * out] = std::cos(r.theta[i]);
+      fr.columns[1][2 * out + 1] = std::sin(r.theta[i]);
+      fr.columns[2][2 * out] = r.vx[i];
+      fr.columns[2][2 * out + 1] = r.vz[i];
+      fr.columns[3][out] = r.length[i];
+      fr.columns[4][out] = r.omega[i];
+      fr.columns[5][out] = r.growth_rate[i];
+      fr.columns[6][out] = r.division_length[i];
+      fr.columns[7][out] = r.birth_time[i];
+      double* v = &fr.columns[8][4 * out];
       v[0] = have_virial ? w.xx[i] : kNaN;
       v[1] = have_virial ? w.xz[i] : kNaN;
       v[2] = have_virial ? w.zx[i] : kNaN;

@@ -13,7 +13,8 @@ namespace rods {
 std::uint64_t state_hash(const WorldState& state) {
   XXH3_state_t* h = XXH3_createState();
   XXH3_64bits_reset(h);
-  // Column by column over the id-sorted store: the bytes are the state, in a fixed order.
+  // Column by column over the store in its row order, which is state too (rods/spatial_order.hpp):
+  // the bytes are the state, in a fixed order.
   state.rods.for_each_column([h](const auto& column) {
     if (!column.empty()) XXH3_64bits_update(h, column.data(), column.size() * sizeof(column[0]));
   });
@@ -44,6 +45,9 @@ std::string check_state(const WorldState& s, double Lx) {
   });
   if (!bad.empty()) return bad;
   auto rod = [&](std::size_t i) { return "rod id " + std::to_string(r.id[i]); };
+  // Unique ids, in any row order (the store is in spatial order, rods/spatial_order.hpp).
+  std::unordered_set<std::int64_t> ids;
+  ids.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double values[] = {r.x[i], r.z[i], r.theta[i], r.vx[i], r.vz[i], r.omega[i],
                              r.length[i], r.growth_rate[i], r.division_length[i],
@@ -52,7 +56,7 @@ std::string check_state(const WorldState& s, double Lx) {
       if (!std::isfinite(v)) return rod(i) + " has a non-finite value";
     }
     if (r.id[i] < 0) return rod(i) + ": ids must be non-negative";
-    if (i > 0 && r.id[i] <= r.id[i - 1]) return rod(i) + ": ids must be unique and ascending";
+    if (!ids.insert(r.id[i]).second) return rod(i) + ": ids must be unique (this id is on two rods)";
     if (r.id[i] >= s.next_id) return rod(i) + ": id not below next_id " + std::to_string(s.next_id);
     if (!(r.length[i] > 0.0)) return rod(i) + ": length must be positive";
     if (!(r.growth_rate[i] >= 0.0)) return rod(i) + ": growth rate must be non-negative";

@@ -18,6 +18,7 @@
 #include "pair_contacts.hpp"
 #include "phase_timer.hpp"
 #include "rods/simd.hpp"
+#include "rods/spatial_order.hpp"
 #include "step_failure.hpp"
 
 namespace rods {
@@ -66,6 +67,10 @@ struct World::Impl {
     const std::size_t n_before = state.rods.size();
     const ContactLaws laws = contact_laws(params);
     events.clear();
+    if (params.spatial_sort_interval > 0 && state.step % params.spatial_sort_interval == 0) {
+      PhaseTimer timer(timings, PhaseTimings::kNeighbours);
+      sort_spatially();
+    }
     { PhaseTimer timer(timings, PhaseTimings::kKickDrift);
       step_growth_factors(params, state.rods, neighbours, bodies, growth);
       kick_drift_grow(params, growth, state.rods, neighbours, bodies); }
@@ -79,6 +84,25 @@ struct World::Impl {
     if (sample) { PhaseTimer timer(timings, PhaseTimings::kObservables); sample_observables(); }
     timings.steps += 1;
     timings.rod_steps += static_cast<std::int64_t>(n_before);
+  }
+
+  // Before phase 1, every spatial_sort_interval steps (rods/spatial_order.hpp): the rows in
+  // spatial order, every per-rod buffer with them, the lists rebuilt for the new indices (the
+  // forces depend on the lists only through the touching pairs, summed in row order). A function
+  // of the state at this step alone, as at a restart from it.
+  void sort_spatially() {
+    const std::vector<std::size_t> order = spatial_order(state.rods);
+    if (is_identity(order)) return;
+    state.rods.permute(order);
+    growth.dt = -1.0;  // e^{a_g dt} recomputed in the new order (the same bits)
+    if (virial.x.size() == order.size()) {
+      for (auto* column : {&virial.x, &virial.z, &virial.xx, &virial.xz, &virial.zx, &virial.zz,
+                           &virial.wall_fx}) {
+        permute_rows(*column, order);
+      }
+    }
+    fill_bodies_at_rest(params, state.rods, bodies);
+    neighbours.rebuild_all(bodies, params.neighbour_skin, threads());
   }
 
   // Phase 2: the Verlet lists, rebuilt per rod where its motion bound reached skin/2.

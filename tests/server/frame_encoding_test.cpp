@@ -4,12 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <vector>
 
 #include "rods/proto/json.hpp"
+#include "rods/spatial_order.hpp"
 #include "rods/world.hpp"
 #include "../support/test_world.hpp"
 
@@ -59,12 +61,15 @@ TEST(FrameEncoding, EveryRodComesBackWithinItsQuantisationStep) {
   World world(p);
   for (int k = 0; k < 600; ++k) world.step();  // moving, grown, some sampled
   const RodStore& r = world.state().rods;
+  // The store is in spatial order (sorted at step 500): the frame still lists rods by id.
+  ASSERT_FALSE(std::is_sorted(r.id.begin(), r.id.end()));
+  const std::vector<std::size_t> rows = rows_by_id(r);
   auto sample = std::make_shared<PressureSample>();
-  for (std::size_t i = 1; i < r.size(); ++i) {  // rod 0 was born since the sample
-    sample->ids.push_back(r.id[i]);
-    sample->pressure.push_back(i == 1 ? 4.0f : 2.0f);  // rod 1 has the largest: p_max
+  for (std::size_t k = 1; k < rows.size(); ++k) {  // the lowest id was born since the sample
+    sample->ids.push_back(r.id[rows[k]]);
+    sample->pressure.push_back(k == 1 ? 4.0f : 2.0f);  // the second has the largest: p_max
   }
-  sample->ids.push_back(r.id.back() + 1);  // an id no rod of the frame has: not shown
+  sample->ids.push_back(r.id[rows.back()] + 1);  // an id no rod of the frame has: not shown
   sample->pressure.push_back(100.0f);
   FrameSource source;
   capture_frame(world, sample, source);
@@ -77,15 +82,16 @@ TEST(FrameEncoding, EveryRodComesBackWithinItsQuantisationStep) {
   EXPECT_DOUBLE_EQ(d.header.at("p_max").get<double>(), 4.0);  // not 100: that rod is gone
   ASSERT_EQ(d.rods.size(), r.size());
   const double z_span = d.header.at("z_max").get<double>() - d.header.at("z_min").get<double>();
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    SCOPED_TRACE(i);
-    EXPECT_NEAR(d.rods[i].x, r.x[i], 0.5 * p.Lx / 65535 + 1e-12);
-    EXPECT_NEAR(d.rods[i].z, r.z[i], 0.5 * z_span / 65535 + 1e-12);
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    SCOPED_TRACE(k);
+    const std::size_t i = rows[k];  // the frame's k-th rod is the k-th by id
+    EXPECT_NEAR(d.rods[k].x, r.x[i], 0.5 * p.Lx / 65535 + 1e-12);
+    EXPECT_NEAR(d.rods[k].z, r.z[i], 0.5 * z_span / 65535 + 1e-12);
     // θ and θ + π are the same rod: compare on the circle of period π.
-    const double dtheta = std::remainder(d.rods[i].theta - r.theta[i], std::numbers::pi);
+    const double dtheta = std::remainder(d.rods[k].theta - r.theta[i], std::numbers::pi);
     EXPECT_LE(std::abs(dtheta), 0.5 * std::numbers::pi / 65536 + 1e-12);
-    EXPECT_NEAR(d.rods[i].length, r.length[i], 0.5 * d.header.at("l_max").get<double>() / 255 + 1e-12);
-    EXPECT_NEAR(d.rods[i].speed, std::hypot(r.vx[i], r.vz[i]), 0.5 * d.header.at("v_max").get<double>() / 255 + 1e-12);
+    EXPECT_NEAR(d.rods[k].length, r.length[i], 0.5 * d.header.at("l_max").get<double>() / 255 + 1e-12);
+    EXPECT_NEAR(d.rods[k].speed, std::hypot(r.vx[i], r.vz[i]), 0.5 * d.header.at("v_max").get<double>() / 255 + 1e-12);
   }
   EXPECT_EQ(d.rods[0].pressure, 0u);    // unknown
   EXPECT_EQ(d.rods[1].pressure, 255u);  // p_max
