@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include "rods/proto/json.hpp"
 #include "rods/spatial_order.hpp"
@@ -50,12 +51,10 @@ void capture_frame(const World& world, std::shared_ptr<const PressureSample> pre
     for (std::size_t k = 0; k < f.rows.size(); ++k) out[k] = column[f.rows[k]];
   };
   gather(f.id, r.id);
-  gather(f.x, r.x);
-  gather(f.z, r.z);
-  gather(f.theta, r.theta);
-  gather(f.length, r.length);
-  gather(f.vx, r.vx);
-  gather(f.vz, r.vz);
+  const std::pair<std::vector<double>*, const std::vector<double>*> columns[] = {
+      {&f.x, &r.x}, {&f.z, &r.z}, {&f.theta, &r.theta}, {&f.length, &r.length},
+      {&f.vx, &r.vx}, {&f.vz, &r.vz}};
+  for (const auto& [out, column] : columns) gather(*out, *column);
   f.pressures = std::move(pressures);
 }
 
