@@ -74,7 +74,7 @@ struct Params {
   double dt = 2e-4;                   // time step [time]
   double max_overlap = 0.3;           // safety bound on any overlap δ; beyond it the run stops [d]
   double neighbour_skin = 0.5;        // Verlet-list skin (our choice, see neighbour_list.hpp) [d]
-  std::int64_t spatial_sort_interval = 250;  // steps between spatial sorts of the store; 0: id order
+  std::int64_t spatial_sort_interval = 500;  // steps between spatial sorts of the store; 0: id order
 
   // Initial condition (MODEL.md §7).
   std::int64_t N0 = 10;               // number of rods at t = 0

@@ -48,12 +48,16 @@ void keep_rows_then_append(std::vector<T>& column, const std::vector<std::size_t
 }
 
 // `column` becomes its column[order[k]], k = 0..; order is a permutation of the rows (the
-// spatial sort, rods/spatial_order.hpp).
+// spatial sort, rods/spatial_order.hpp). The rows are copied back into the column's own memory:
+// fresh buffers for every column at once came out at addresses a multiple of 4 KiB apart, and
+// the step's loops, which read a dozen columns at the same row, then ran ~20 % slower (cache-set
+// and 4K-alias conflicts, rods-bench).
 template <class T>
 void permute_rows(std::vector<T>& column, const std::vector<std::size_t>& order) {
-  std::vector<T> moved(order.size());
+  static thread_local std::vector<T> moved;
+  moved.resize(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) moved[k] = column[order[k]];
-  column.swap(moved);
+  std::copy(moved.begin(), moved.end(), column.begin());
 }
 
 struct RodStore {

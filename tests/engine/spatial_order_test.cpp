@@ -59,7 +59,7 @@ Params busy_channel() {
 }
 
 // The same channel filled (t = 8: ~140 rods, ~30 contacts, dividing and leaving) with the sort
-// off, so in id order; computed once. Its step is a multiple of 250: a World built from it
+// off, so in id order; computed once. Its step is a multiple of 500: a World built from it
 // with the sort on sorts at its first step.
 const WorldState& filled_state() {
   static const WorldState state = [] {

@@ -2,6 +2,8 @@
 // force loop's SIMD kernel off or on; dt convergence of the time averages.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -82,25 +84,56 @@ struct Averages {
   testing::MeanError q, sigma_zz, sigma_xx;
 };
 
-Averages averages_at(double dt) {
+// Time averages over t = 8–38 of one run.
+std::array<double, 3> run_averages(double dt, std::int64_t seed) {
   Params p = channel_30();
   p.dt = dt;
+  p.seed = seed;
   World w(p);
   w.run_until(8.0);
-  std::vector<double> q, zz, xx;
+  std::array<double, 3> sum{};
+  double samples = 0.0;
   while (w.state().time + 0.5 * dt < 38.0) {
     w.step();
     if (!w.sampled_last_step()) continue;
-    q.push_back(w.observables().Q);
-    zz.push_back(w.observables().sigma_paper.zz);
-    xx.push_back(w.observables().sigma_paper.xx);
+    sum[0] += w.observables().Q;
+    sum[1] += w.observables().sigma_paper.zz;
+    sum[2] += w.observables().sigma_paper.xx;
+    samples += 1.0;
   }
-  return {testing::block_average(q), testing::block_average(zz), testing::block_average(xx)};
+  for (double& v : sum) v /= samples;
+  return sum;
+}
+
+// The mean over seeds of each run's time average, with the standard error from the seeds'
+// scatter. One run's block error is not enough: the fill settles into one of two column counts
+// (26.4 or 27.6 columns in this channel, Q 0.985 or 0.992), so two single runs differ by more
+// than their block errors whatever dt — measured with the spatial sort's intervals 0, 250, 500
+// and 1000, each a different rounding path of the same model.
+Averages averages_at(double dt) {
+  constexpr std::int64_t kSeeds = 4;
+  std::array<std::vector<double>, 3> per_seed;
+  for (std::int64_t seed = 1; seed <= kSeeds; ++seed) {
+    const std::array<double, 3> a = run_averages(dt, seed);
+    for (std::size_t k = 0; k < 3; ++k) per_seed[k].push_back(a[k]);
+  }
+  auto mean_error = [](const std::vector<double>& x) {
+    testing::MeanError out;
+    for (double v : x) out.mean += v;
+    out.mean /= static_cast<double>(x.size());
+    double var = 0.0;
+    for (double v : x) var += (v - out.mean) * (v - out.mean);
+    var /= static_cast<double>(x.size() - 1);
+    out.error = std::sqrt(var / static_cast<double>(x.size()));
+    return out;
+  };
+  return {mean_error(per_seed[0]), mean_error(per_seed[1]), mean_error(per_seed[2])};
 }
 
 TEST(DtConvergence, HalvingDtChangesTimeAveragesByLessThanTheirErrors) {
   // The trajectories decorrelate (the dynamics is chaotic), so the averages are compared
-  // statistically: the difference must lie within 3 combined standard errors.
+  // statistically, over four seeds at each dt: the difference must lie within 3 combined
+  // standard errors.
   const Averages coarse = averages_at(2e-4);
   const Averages fine = averages_at(1e-4);
   auto within = [](const testing::MeanError& a, const testing::MeanError& b) {
@@ -115,6 +148,10 @@ TEST(DtConvergence, HalvingDtChangesTimeAveragesByLessThanTheirErrors) {
       << coarse.sigma_xx.mean << "±" << coarse.sigma_xx.error << " vs " << fine.sigma_xx.mean
       << "±" << fine.sigma_xx.error;
   EXPECT_GT(coarse.sigma_zz.error, 0.0);
+  // A check that can fail: the errors stay small against the averages' scale (σ_zz to a few
+  // per cent), so "within 3 errors" is not satisfied by errors as large as the averages.
+  EXPECT_LT(coarse.sigma_zz.error, 0.05 * std::fabs(coarse.sigma_zz.mean));
+  EXPECT_LT(coarse.q.error, 0.005);
 }
 
 }  // namespace
