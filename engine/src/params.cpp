@@ -340,6 +340,7 @@ Params params_absent_from_older_files() {
   p.division_spin = 0.0;
   p.division_under_load = false;
   p.growth_arrest_overlap = 0.0;
+  p.spatial_sort_interval = 0;  // rows in id order: the trajectory its build would have continued
   return p;
 }
 
