@@ -27,7 +27,8 @@ struct Extent {
 
 }  // namespace
 
-void NeighbourGrid::build(const std::vector<ContactBody>& bodies, double cutoff, int threads) {
+void NeighbourGrid::build(const std::vector<ContactBody>& bodies, double cutoff, int threads,
+                          double margin) {
   const std::size_t n = bodies.size();
   // Minima and maxima are exact in any order; the parts are combined in part order all the same.
   std::vector<Extent> per_part(static_cast<std::size_t>(part_count(threads, n)));
@@ -38,7 +39,7 @@ void NeighbourGrid::build(const std::vector<ContactBody>& bodies, double cutoff,
   });
   Extent all;
   for (const Extent& e : per_part) all.add(e);
-  cell = 2.0 * all.h_max + cutoff;
+  cell = 2.0 * all.h_max + cutoff + 4.0 * margin;
   // Keep the grid no larger than a few cells per rod, whatever the spread of the centres.
   const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
   while (((all.xmax - all.xmin) / cell + 1.0) * ((all.zmax - all.zmin) / cell + 1.0) > max_cells) {
@@ -51,7 +52,7 @@ void NeighbourGrid::build(const std::vector<ContactBody>& bodies, double cutoff,
   rod_cell_x.resize(n);
   rod_cell_z.resize(n);
   box.resize(4 * n);
-  const double half = 0.5 * cutoff;
+  const double half = 0.5 * cutoff + margin;
   for_parts(threads, n, [&](std::size_t begin, std::size_t end, int) {
     for (std::size_t i = begin; i < end; ++i) {
       const ContactBody& b = bodies[i];

@@ -28,8 +28,12 @@ struct NeighbourGrid {
   std::vector<std::int32_t> next_slot;   // the counting sort's next free place per cell (scratch)
 
   // Rebuilds the grid over `bodies` (n ≥ 1) for pairs within `cutoff` of each other's axes,
-  // reusing the arrays of the previous build.
-  void build(const std::vector<ContactBody>& bodies, double cutoff, int threads);
+  // reusing the arrays of the previous build. With a margin m the grid stays valid while every
+  // rod's axis (each point of it, and its half length) has moved by at most m since: boxes grow
+  // by m on each side (two rods' current axes within cutoff have boxes, as built, that overlap)
+  // and cells by 4m (their centres, as built, are within 2 h_max + cutoff + 4m: each half length
+  // grew and each centre moved by at most m).
+  void build(const std::vector<ContactBody>& bodies, double cutoff, int threads, double margin = 0.0);
 };
 
 }  // namespace rods

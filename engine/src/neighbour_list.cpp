@@ -22,6 +22,12 @@ constexpr double kBoundMargin = 1e-9;
 // channel that is every few hundred steps; renumbering more often buys nothing measurable.
 constexpr std::size_t kRecycledShareToRenumber = 8;
 constexpr std::size_t kHoleShareToRenumber = 4;
+// How far any rod may move (its motion bound: centre, rotation and growth) before a grid built
+// earlier is built again for a partial update. The grid is built with its cells and boxes grown
+// for this (neighbour_grid.hpp), so it still holds every partner where the search looks. Rods at
+// the open ends move ~a L dt ≈ 0.005 d per step, so a grid lasts ~20 steps of the standard
+// channel — about as long as between two divisions, which renumber the rows and void it.
+constexpr double kGridMargin = 0.1;
 
 }  // namespace
 
@@ -125,13 +131,14 @@ void NeighbourList::rebuild_all(const std::vector<ContactBody>& bodies, double s
   const std::size_t n = bodies.size();
   count_.assign(n, 0);
   motion_bound_.assign(n, 0.0);
+  grid_valid_ = false;
   if (n == 0) {
     partners_.clear();
     renumber_slots(threads);
     return;
   }
   const double cutoff = kDiameter + skin;
-  grid_.build(bodies, cutoff, threads);
+  build_grid(bodies, cutoff, threads);
   const NeighbourGrid& grid = grid_;
   std::vector<std::vector<std::int32_t>> found(n);
   for_parts(threads, n, [&](std::size_t begin, std::size_t end, int) {
@@ -182,6 +189,13 @@ std::int32_t NeighbourList::erase_partner(std::size_t i, std::int32_t j) {
   return slot;
 }
 
+void NeighbourList::build_grid(const std::vector<ContactBody>& bodies, double cutoff, int threads) {
+  grid_.build(bodies, cutoff, threads, kGridMargin);
+  grid_motion_.assign(bodies.size(), 0.0);
+  grid_valid_ = true;
+  grid_builds_ += 1;
+}
+
 std::size_t NeighbourList::update(const std::vector<ContactBody>& bodies, double skin,
                                   int threads) {
   const std::size_t n = bodies.size();
@@ -195,7 +209,14 @@ std::size_t NeighbourList::update(const std::vector<ContactBody>& bodies, double
     return n;
   }
   const double cutoff = kDiameter + skin;
-  grid_.build(bodies, cutoff, threads);
+  // The grid of an earlier step still bounds where every partner lies while no rod has moved
+  // more than the margin since it was built (build_grid): a partial update then searches it
+  // instead of placing every rod again, which was most of this phase at the standard size.
+  double moved = 0.0;
+  if (grid_valid_) {
+    for (double m : grid_motion_) moved = std::max(moved, m);
+  }
+  if (!grid_valid_ || moved > kGridMargin) build_grid(bodies, cutoff, threads);
   const NeighbourGrid& grid = grid_;
   std::vector<std::vector<std::int32_t>> found(due.size());
   const std::size_t n_due = due.size();
@@ -342,6 +363,8 @@ void NeighbourList::remap(const std::vector<std::int32_t>& new_index,
   }
   count_.resize(n_new);
   motion_bound_.resize(n_new);
+  grid_valid_ = false;  // the grid holds the old row numbers
+  grid_motion_.resize(n_new);
   partners_.resize(n_new * capacity_);
   pair_slot_.resize(n_new * capacity_);
   for (std::size_t b = 0; b < born_row.size(); ++b) {

@@ -28,7 +28,10 @@ class NeighbourList {
   // Rebuilds every list from scratch (start, load, or many rods due).
   void rebuild_all(const std::vector<ContactBody>& bodies, double skin, int threads);
   // Adds this step's motion bound of rod i.
-  void add_motion(std::size_t i, double bound) { motion_bound_[i] += bound; }
+  void add_motion(std::size_t i, double bound) {
+    motion_bound_[i] += bound;
+    grid_motion_[i] += bound;
+  }
   // Rebuilds the lists of the rods whose bound has reached skin/2. Returns how many.
   std::size_t update(const std::vector<ContactBody>& bodies, double skin, int threads);
 
@@ -63,6 +66,10 @@ class NeighbourList {
   // scattered in memory (or the holes are many); otherwise does nothing.
   void refresh_pair_index(int threads);
   double motion_bound(std::size_t i) const { return motion_bound_[i]; }
+  // The next update builds its grid afresh (a reused grid lists the same pairs: for tests).
+  void forget_grid() { grid_valid_ = false; }
+  // Grid builds since construction (for tests and rods-bench).
+  std::size_t grid_builds() const { return grid_builds_; }
 
  private:
   void find_partners(const std::vector<ContactBody>& bodies, const NeighbourGrid& grid,
@@ -85,7 +92,14 @@ class NeighbourList {
   std::vector<std::int32_t> free_slots_; // slots of dropped pairs, reused last-freed first
   std::size_t slot_count_ = 0;           // slots in use or free
   std::size_t slots_taken_ = 0;          // slots handed to new pairs since the last renumbering
-  NeighbourGrid grid_;                   // of the last build; kept only so its arrays are reused
+  void build_grid(const std::vector<ContactBody>& bodies, double cutoff, int threads);
+
+  // The grid is reused by later partial updates while no rod has moved more than
+  // kGridMargin since it was built (see build_grid); any renumbering of the rows voids it.
+  NeighbourGrid grid_;
+  bool grid_valid_ = false;
+  std::vector<double> grid_motion_;      // each rod's motion bound since the grid was built [d]
+  std::size_t grid_builds_ = 0;
 };
 
 }  // namespace rods

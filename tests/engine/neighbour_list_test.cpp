@@ -105,6 +105,49 @@ TEST(NeighbourList, PartialUpdatesNeverMissAContact) {
   expect_rows_sorted_and_symmetric(list);
 }
 
+TEST(NeighbourList, AReusedGridListsExactlyWhatAFreshGridWould) {
+  // Two lists with the same history, one forced to build its grid at every update: under motion
+  // up to the reuse margin and beyond, with growth, every row and slot stays the same, and the
+  // first did reuse its grid (fewer builds).
+  std::mt19937_64 rng(5);
+  auto bodies = random_bodies(rng, 300, 15.0);
+  NeighbourList reused, fresh;
+  const double skin = 0.4;
+  reused.rebuild_all(bodies, skin, 2);
+  fresh.rebuild_all(bodies, skin, 2);
+  std::normal_distribution<double> step(0.0, 0.002);  // the engine's ~0.005 d per step at the ends
+  std::size_t rebuilt = 0;
+  for (int s = 0; s < 400; ++s) {
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      ContactBody& b = bodies[i];
+      const double scale = i % 10 == 0 ? 4.0 : 1.0;
+      const double dx = scale * step(rng), dz = scale * step(rng), dth = 0.5 * step(rng);
+      const double dh = 0.0005;
+      b.x += dx;
+      b.z += dz;
+      const double th = std::atan2(b.uz, b.ux) + dth;
+      b.ux = std::cos(th);
+      b.uz = std::sin(th);
+      const double bound = std::sqrt(dx * dx + dz * dz) + b.h * std::fabs(dth) + dh;
+      reused.add_motion(i, bound);
+      fresh.add_motion(i, bound);
+      b.h += dh;
+    }
+    fresh.forget_grid();
+    rebuilt += reused.update(bodies, skin, 2);
+    fresh.update(bodies, skin, 2);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      ASSERT_EQ(reused.partner_count(i), fresh.partner_count(i)) << "step " << s << " rod " << i;
+      for (std::int32_t k = 0; k < reused.partner_count(i); ++k) {
+        ASSERT_EQ(reused.partners(i)[k], fresh.partners(i)[k]) << "step " << s << " rod " << i;
+        ASSERT_EQ(reused.pair_index(i)[k], fresh.pair_index(i)[k]) << "step " << s << " rod " << i;
+      }
+    }
+  }
+  EXPECT_GT(rebuilt, 100u);
+  EXPECT_LT(reused.grid_builds() * 2, fresh.grid_builds());
+}
+
 TEST(NeighbourList, RemapAfterDivisionAndRemoval) {
   // Three rods in a row, all mutual partners: 0 survives, 1 divides into daughters (new 1, 2),
   // 2 is removed.
