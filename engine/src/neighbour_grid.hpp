@@ -4,7 +4,8 @@
 //
 // Why its own object, kept by the list and built on the worker team: a partial rebuild needs
 // every rod in the grid however few rods are due, and at 5×10⁴ rods some list is due on every
-// step. Built on one thread, with its arrays allocated afresh, the grid was a serial pass over
+// step. Built with a margin, one grid serves the partial updates of several steps
+// (neighbour_list.cpp, kGridMargin). Built on one thread, with its arrays allocated afresh, the grid was a serial pass over
 // every rod per step; now the per-rod part (extent, cell, box) runs on the team and only two
 // integer passes (count and place per cell) stay serial. Which grid is built never changes a
 // list: the cell size only bounds where partners are looked for, and every candidate is decided
