@@ -116,8 +116,8 @@ constexpr int kMaxMembers = 256;
 
 // The persistent workers. A loop is published by writing its fields and every thread's
 // PartRange, then bumping `generation_`; every thread of the loop (the caller is thread 0) takes
-// its own parts, then the others' from the back, and counts each finished part into `done_`.
-// The caller returns when every part is done. A worker reads the loop's fields only after it
+// its own parts, then the others' from the back, and adds the parts it finished to `done_` once
+// nothing is left to claim. The caller returns when every part is done. A worker reads the loop's fields only after it
 // has claimed a part of that loop, and a part is claimable only while the caller waits for it,
 // so the caller may publish the next loop at once, whether or not every worker has woken.
 class WorkerTeam {
@@ -181,6 +181,11 @@ class WorkerTeam {
   void run_claimed(int member, std::uint32_t generation) {
     const int count = members_.load(std::memory_order_relaxed);
     if (member >= count) return;
+    // Finished parts are counted here and added to done_ once, when this thread finds nothing
+    // left to claim: one write of the shared line per thread and loop instead of one per part
+    // (16 per loop on two threads). Where the two vCPUs share no cache each write moves the line
+    // between cores (~350 ns, rods-bench's round trip), and a standard step runs ~6 loops.
+    std::uint32_t finished = 0;
     for (int step = 0; step < count; ++step) {
       const int owner = (member + step) % count;
       for (;;) {
@@ -198,11 +203,12 @@ class WorkerTeam {
         } catch (...) {
           keep_error(part, std::current_exception());
         }
-        if (done_.value.fetch_add(1, std::memory_order_acq_rel) + 1 ==
-            static_cast<std::uint32_t>(parts)) {
-          done_.wake_all();
-        }
+        finished += 1;
       }
+    }
+    const auto parts = static_cast<std::uint32_t>(parts_.load(std::memory_order_relaxed));
+    if (finished > 0 && done_.value.fetch_add(finished, std::memory_order_acq_rel) + finished == parts) {
+      done_.wake_all();
     }
   }
 
