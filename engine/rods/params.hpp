@@ -54,6 +54,8 @@ struct Params {
   double nu_cc = 0.0;                 // rod–rod Coulomb friction coefficient [1]
   double nu_cw = 0.0;                 // rod–wall Coulomb friction coefficient [1]
   double alpha = 0.5;                 // exponent of δ in the normal damping term [1]
+  // The contact law's rates per unit growth: k_n, k_c ∝ a², γ_n, γ_t ∝ a (values are for a = 1).
+  bool contact_scales_with_growth = true;
   bool growth_velocity_in_contacts = true;  // include a_g s u in the contact-point velocity
   ContactRule contact_rule = ContactRule::kClosestPoints;  // rod–rod contact rule
   double contact_sphere_spacing = 0.25;  // sphere_chain: largest gap between sphere centres [d]

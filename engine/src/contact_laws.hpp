@@ -17,12 +17,17 @@ struct ContactLaws {
 // Overdamped, the normal damping is left out: with velocities F/(μ m) of the previous evaluation
 // it would feed each contact force back with a gain 2γ_n δ^{1/2}/μ ≫ 1 and diverge; the
 // substrate drag is the dissipation (MODEL.md §6).
+//
+// With contact_scales_with_growth the rates are per unit growth rate (values given for a = 1):
+// stiffnesses × a², dampings × a (MODEL.md §3). At a = 1 the factors are exactly 1.
 inline ContactLaws contact_laws(const Params& p) {
-  const double gamma_n = p.overdamped ? 0.0 : p.gamma_n;
-  return {{p.k_n, gamma_n, p.gamma_t, p.nu_cc, p.alpha, p.contact_core_overlap,
-           p.contact_core_stiffness},
-          {p.k_n, gamma_n, p.gamma_t, p.nu_cw, p.alpha, p.contact_core_overlap,
-           p.contact_core_stiffness},
+  const double s = p.contact_scales_with_growth ? p.a : 1.0;  // a in units of 1/time
+  const double k_n = p.k_n * (s * s);
+  const double k_c = p.contact_core_stiffness * (s * s);
+  const double gamma_n = p.overdamped ? 0.0 : p.gamma_n * s;
+  const double gamma_t = p.gamma_t * s;
+  return {{k_n, gamma_n, gamma_t, p.nu_cc, p.alpha, p.contact_core_overlap, k_c},
+          {k_n, gamma_n, gamma_t, p.nu_cw, p.alpha, p.contact_core_overlap, k_c},
           p.contact_rule,
           p.contact_sphere_spacing};
 }

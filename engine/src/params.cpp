@@ -72,6 +72,8 @@ const auto& entries() {
     // Friction and the contact-point velocity (MODEL.md §4).
     {.spec = {.name = "nu_cc", .type = ParamType::kReal, .unit = "1", .description = "rod-rod Coulomb friction coefficient", .min = 0.0, .max = 10.0, .live = true}, .field = &Params::nu_cc},
     {.spec = {.name = "nu_cw", .type = ParamType::kReal, .unit = "1", .description = "rod-wall Coulomb friction coefficient", .min = 0.0, .max = 10.0, .live = true}, .field = &Params::nu_cw},
+    // The contact law in units of the growth stress (MODEL.md §3; issue 10, target T2).
+    {.spec = {.name = "contact_scales_with_growth", .type = ParamType::kBool, .unit = "", .description = "k_n and contact_core_stiffness are given for a = 1 and act as k (a/(1/time))^2, gamma_n and gamma_t as gamma (a/(1/time)): the contact law is set in units of the growth stress, so at mu = 0 a run at any a is the a = 1 run in a rescaled time (take dt proportional to 1/a); off: the values act as given, whatever a", .min = 0, .max = 1, .live = true}, .field = &Params::contact_scales_with_growth},
     {.spec = {.name = "alpha", .type = ParamType::kReal, .unit = "1", .description = "exponent of the overlap in the normal damping term (1/2 or 1 in the literature)", .min = 0.0, .max = 2.0, .live = true}, .field = &Params::alpha},
     {.spec = {.name = "growth_velocity_in_contacts", .type = ParamType::kBool, .unit = "", .description = "include the growth velocity a_g s u in the contact-point velocity", .min = 0, .max = 1, .live = true}, .field = &Params::growth_velocity_in_contacts},
     // The rod-rod contact rule (MODEL.md §3; issue 10, hypothesis 4). Live: nothing is cached
@@ -341,6 +343,7 @@ Params params_absent_from_older_files() {
   p.division_under_load = false;
   p.growth_arrest_overlap = 0.0;
   p.spatial_sort_interval = 0;  // rows in id order: the trajectory its build would have continued
+  p.contact_scales_with_growth = false;  // the contact law's values as they were given
   return p;
 }
 

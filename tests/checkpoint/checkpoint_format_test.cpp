@@ -446,6 +446,7 @@ TEST(CheckpointFixture, Version1StillLoadsWithItsHash) {
   EXPECT_FALSE(ckpt.params.division_under_load);
   EXPECT_EQ(ckpt.params.contact_rule, ContactRule::kClosestPoints);  // also written before it existed
   EXPECT_EQ(ckpt.params.spatial_sort_interval, 0);  // and before the spatial sort: id order
+  EXPECT_FALSE(ckpt.params.contact_scales_with_growth);  // and fixed contacts, as it was run
   // And it is a state the engine accepts and runs on.
   World world(ckpt.params, std::move(ckpt.state));
   world.run_steps(100);
