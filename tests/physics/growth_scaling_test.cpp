@@ -9,20 +9,20 @@
 #include <cmath>
 
 #include "rods/world.hpp"
+#include "../support/test_world.hpp"
 
 namespace rods {
 namespace {
 
+// A 20 × 30 channel of short rods without drag, growing at a; every time scaled by 1/a.
 Params channel(double a, bool scaled) {
-  Params p;
-  p.Lx = 20;
+  Params p = testing::small_channel();
   p.Lz = 30;
   p.ell0 = 2.0;
   p.mu = 0.0;
   p.a = a;
-  p.dt = 2e-4 / a;
-  p.sample_interval = 0.1 / a;
   p.contact_scales_with_growth = scaled;
+  for (double* time : {&p.dt, &p.sample_interval}) *time /= a;
   return p;
 }
 
