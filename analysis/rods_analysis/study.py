@@ -179,11 +179,14 @@ def toml_value(value) -> str:
 
 
 def _common(scale: Scale, ell0: float, a: float, mu: float, seed: int) -> Dict[str, object]:
+    # dt ∝ 1/a: the engine's contact law acts per unit growth stress (contact_scales_with_growth,
+    # docs/MODEL.md §3: k_n a², γ a), so its contact time, and the step that resolves it, is ∝ 1/a.
     return {
         "Lx": scale.lx,
         "Lz": scale.lz,
         "ell0": ell0,
         "a": a,
+        "dt": kDefaultDt / a,
         "mu": mu,
         "seed": seed,
         "N0": scale.n0,
