@@ -9,8 +9,8 @@
 // The order is part of the state: it is a function of the state at a step that is a multiple of
 // the interval (never of the thread count), checkpoints store the rows as they are, and sums run
 // in row order, so the trajectory stays the same for any thread count and across restart. With
-// the interval 0 the rows stay in id order (appended daughters have the largest ids), the
-// engine's behaviour before the sort.
+// the interval 0 from the start the rows stay in id order (appended daughters have the largest
+// ids), the engine's behaviour before the sort; set to 0 during a run, they keep their order.
 #pragma once
 
 #include <cstddef>

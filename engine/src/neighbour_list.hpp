@@ -68,7 +68,7 @@ class NeighbourList {
   double motion_bound(std::size_t i) const { return motion_bound_[i]; }
   // The next update builds its grid afresh (a reused grid lists the same pairs: for tests).
   void forget_grid() { grid_valid_ = false; }
-  // Grid builds since construction (for tests and rods-bench).
+  // Grid builds since construction (for tests).
   std::size_t grid_builds() const { return grid_builds_; }
 
  private:

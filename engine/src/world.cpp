@@ -51,11 +51,16 @@ struct World::Impl {
     const std::string problem = check_state(state, params.Lx);
     if (!problem.empty()) throw std::invalid_argument("invalid state: " + problem);
     refresh_time();
-    fill_bodies_at_rest(params, state.rods, bodies);
-    neighbours.rebuild_all(bodies, params.neighbour_skin, threads());
+    rebuild_lists();
   }
 
   int threads() const { return static_cast<int>(params.threads); }
+
+  // Every list from scratch at the stored positions (start, load, a new skin, a spatial sort).
+  void rebuild_lists() {
+    fill_bodies_at_rest(params, state.rods, bodies);
+    neighbours.rebuild_all(bodies, params.neighbour_skin, threads());
+  }
 
   void refresh_time() { state.time = state.time_at(state.step, params.dt); }
 
@@ -87,22 +92,17 @@ struct World::Impl {
   }
 
   // Before phase 1, every spatial_sort_interval steps (rods/spatial_order.hpp): the rows in
-  // spatial order, every per-rod buffer with them, the lists rebuilt for the new indices (the
-  // forces depend on the lists only through the touching pairs, summed in row order). A function
-  // of the state at this step alone, as at a restart from it.
+  // spatial order, the growth factors recomputed for them, the lists rebuilt for the new indices
+  // (the forces depend on the lists only through the touching pairs, summed in row order). A
+  // function of the state at this step alone, as at a restart from it. The virial is left as it
+  // is: it belongs to the last sampling step and is read only right after it (rod_virial()
+  // answers empty once a step has not sampled), and this step, if it samples, writes it afresh.
   void sort_spatially() {
     const std::vector<std::size_t> order = spatial_order(state.rods);
     if (is_identity(order)) return;
     state.rods.permute(order);
     growth.dt = -1.0;  // e^{a_g dt} recomputed in the new order (the same bits)
-    if (virial.x.size() == order.size()) {
-      for (auto* column : {&virial.x, &virial.z, &virial.xx, &virial.xz, &virial.zx, &virial.zz,
-                           &virial.wall_fx}) {
-        permute_rows(*column, order);
-      }
-    }
-    fill_bodies_at_rest(params, state.rods, bodies);
-    neighbours.rebuild_all(bodies, params.neighbour_skin, threads());
+    rebuild_lists();
   }
 
   // Phase 2: the Verlet lists, rebuilt per rod where its motion bound reached skin/2.
@@ -189,10 +189,7 @@ void World::set_params(const Params& next) {
   const bool skin_changed = next.neighbour_skin != m.params.neighbour_skin;
   m.params = next;
   m.refresh_time();
-  if (skin_changed) {
-    fill_bodies_at_rest(m.params, m.state.rods, m.bodies);
-    m.neighbours.rebuild_all(m.bodies, m.params.neighbour_skin, m.threads());
-  }
+  if (skin_changed) m.rebuild_lists();
 }
 
 const WorldState& World::state() const { return impl_->state; }

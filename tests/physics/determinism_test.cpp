@@ -117,17 +117,8 @@ Averages averages_at(double dt) {
     const std::array<double, 3> a = run_averages(dt, seed);
     for (std::size_t k = 0; k < 3; ++k) per_seed[k].push_back(a[k]);
   }
-  auto mean_error = [](const std::vector<double>& x) {
-    testing::MeanError out;
-    for (double v : x) out.mean += v;
-    out.mean /= static_cast<double>(x.size());
-    double var = 0.0;
-    for (double v : x) var += (v - out.mean) * (v - out.mean);
-    var /= static_cast<double>(x.size() - 1);
-    out.error = std::sqrt(var / static_cast<double>(x.size()));
-    return out;
-  };
-  return {mean_error(per_seed[0]), mean_error(per_seed[1]), mean_error(per_seed[2])};
+  return {testing::mean_and_error(per_seed[0]), testing::mean_and_error(per_seed[1]),
+          testing::mean_and_error(per_seed[2])};
 }
 
 TEST(DtConvergence, HalvingDtChangesTimeAveragesByLessThanTheirErrors) {

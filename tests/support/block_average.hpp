@@ -13,16 +13,31 @@ struct MeanError {
   double error = 0;
 };
 
+inline double mean_of(const std::vector<double>& x) {
+  double sum = 0;
+  for (double v : x) sum += v;
+  return sum / static_cast<double>(x.size());
+}
+
+// The standard error of the mean of independent samples x (≥ 2) about `mean`.
+inline double standard_error(const std::vector<double>& x, double mean) {
+  double var = 0;
+  for (double v : x) var += (v - mean) * (v - mean);
+  var /= static_cast<double>(x.size() - 1);
+  return std::sqrt(var / static_cast<double>(x.size()));
+}
+
+// Independent samples (runs of different seeds, say): their mean and its standard error.
+inline MeanError mean_and_error(const std::vector<double>& x) {
+  const double mean = mean_of(x);
+  return {mean, standard_error(x, mean)};
+}
+
 inline MeanError block_average(std::vector<double> x) {
   MeanError out;
-  const double n = static_cast<double>(x.size());
-  for (double v : x) out.mean += v;
-  out.mean /= n;
+  out.mean = mean_of(x);
   while (x.size() >= 32) {
-    double var = 0;
-    for (double v : x) var += (v - out.mean) * (v - out.mean);
-    var /= static_cast<double>(x.size() - 1);
-    out.error = std::max(out.error, std::sqrt(var / static_cast<double>(x.size())));
+    out.error = std::max(out.error, standard_error(x, out.mean));
     std::vector<double> halved(x.size() / 2);
     for (std::size_t k = 0; k < halved.size(); ++k) halved[k] = 0.5 * (x[2 * k] + x[2 * k + 1]);
     x.swap(halved);
