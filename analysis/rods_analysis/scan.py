@@ -41,6 +41,7 @@ from . import launcher, study
 from .study import Change, RunSpec
 
 kManifest = "scan.json"
+kInvocations = "invocations.txt"  # one line per invocation that ran the grid, oldest first
 kLockFile = ".scan.lock"
 kFailedMarker = "failed"
 kRetiredDir = "retired"
@@ -646,3 +647,30 @@ __all__ = [
     "record_failure",
     "run_name", "run_scan", "step_of", "write_config",
 ]
+
+
+def record_invocation(out: str, line: str) -> None:
+    """Appends one invocation's line to DIR/invocations.txt, flushed to disk: scan.md lists every
+    command that put runs into DIR, not only the last (a directory is often filled by several)."""
+    if "\n" in line:
+        raise ValueError("an invocation line holds no newline")
+    with open(os.path.join(out, kInvocations), "a", encoding="utf-8") as f:
+        f.write(line + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def read_invocations(out: str) -> List[str]:
+    """The lines of DIR/invocations.txt, oldest first; none for a directory made before it."""
+    try:
+        with open(os.path.join(out, kInvocations), encoding="utf-8") as f:
+            return [line.rstrip("\n") for line in f if line.strip()]
+    except FileNotFoundError:
+        return []
+
+
+def invocation_header(invocations: Sequence[str], last: str) -> List[str]:
+    """The head of scan.md: every recorded invocation, or ``last`` alone where none is."""
+    if not invocations:
+        return [last]
+    return ["Made by these invocations, oldest first:", ""] + [f"- {line}" for line in invocations]

@@ -6,6 +6,7 @@ A 12 × 20 channel from N0 = 4 rods to t ≤ 6: each run takes well under a seco
 """
 
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -106,6 +107,15 @@ class ScanEndToEndTest(unittest.TestCase):
         self.assertEqual(more.returncode, 0, more.stdout + more.stderr)
         rows = self.table()
         self.assertEqual(len(rows), 5)
+        # scan.md names every invocation that ran the grid, oldest first, not only the last.
+        with open(os.path.join(self.out, "scan.md"), encoding="utf-8") as f:
+            md = f.read()
+        made = re.findall(r"^- \d{4}-\d\d-\d\d \d\d:\d\d UTC: `analysis/scan .*$", md, re.MULTILINE)
+        self.assertEqual(len(made), 3, md[:2000])
+        self.assertIn("--variants tiny,tiny-fail --ell0 2,4 --mu 0.1 --t-end 4 ", made[0])
+        self.assertIn("it ran 4 run(s)", made[0])
+        self.assertIn("it ran 0 run(s)", made[1])
+        self.assertIn("--mu 0.1,0.8 --t-end 6 ", made[2])
         self.assertEqual((rows["tiny-l2-mu0.8-s1"]["status"], rows["tiny-l2-mu0.8-s1"]["t_reached"]),
                          ("done", "6"))
         self.assertEqual((rows["tiny-l2-mu0.1-s1"]["t_end"], rows["tiny-l2-mu0.1-s1"]["t_reached"]),
