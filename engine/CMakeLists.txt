@@ -22,6 +22,7 @@ add_library(rods_engine
   src/checkpoint_store.cpp
   src/durable_file.cpp
   src/simd.cpp
+  src/time_step_advice.cpp
   src/worker_team.cpp)
 add_library(rods::engine ALIAS rods_engine)
 

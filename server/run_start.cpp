@@ -1,5 +1,6 @@
 #include "run_start.hpp"
 #include "rods/build_id.hpp"
+#include "rods/time_step_advice.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -235,6 +236,7 @@ void log_run_start(const RunStart& start, const std::string& then) {
                  "change(s); {}", start.source, w.state().step, w.state().time, w.state().rods.size(),
                  hash_hex(w.state_hash()), w.params().threads, start.state.pending.size(), then);
   }
+  if (const std::string advice = time_step_advice(w.params()); !advice.empty()) spdlog::warn("{}", advice);
 }
 
 int with_exit_codes(const std::function<int()>& body) {

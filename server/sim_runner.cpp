@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "batch_eta.hpp"
+#include "rods/time_step_advice.hpp"
 #include "exit_codes.hpp"
 #include "param_json.hpp"
 #include "request_handler.hpp"
@@ -375,6 +376,7 @@ std::optional<RpcError> SimRunner::apply_change(const std::string& name, const P
   if (auto err = check_param_change(world_.params(), name, value, "")) return err;
   Params next = world_.params();
   const ParamValue before = get_param(next, name);
+  const std::string advice_before = time_step_advice(next);
   set_param(next, name, value);
   const double old_dt = world_.params().dt;
   try {
@@ -397,6 +399,11 @@ std::optional<RpcError> SimRunner::apply_change(const std::string& name, const P
   journal(std::move(entry));
   spdlog::info("step {} t={:.6g}: {} = {} (was {}){}", s.step, s.time, name, param_value_json(after).dump(),
                param_value_json(before).dump(), id > 0 ? fmt::format(", change #{}", id) : std::string());
+  // A change that leaves dt too coarse for the contacts is applied (the user may mean it), and
+  // said in the log before its symptom, an overlap at the bound, can show.
+  if (const std::string advice = time_step_advice(world_.params()); !advice.empty() && advice != advice_before) {
+    spdlog::warn("after {} = {}: {}", name, param_value_json(after).dump(), advice);
+  }
   if (previous != nullptr) *previous = param_value_json(before);
   return std::nullopt;
 }

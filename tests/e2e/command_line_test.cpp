@@ -64,6 +64,25 @@ TEST(CommandLine, BatchUntilBeforeTheRunsTimeIsRefused) {
   EXPECT_EQ(same.code, 0) << same.err;
 }
 
+// A dt too coarse for the contacts (here a = 4 under the growth-scaled contact law: t_c ∝ 1/a)
+// is run as asked, and the log says so at the start and names the dt to take; a timed change
+// that makes it so says it when it applies; the defaults say nothing.
+TEST(CommandLine, ACoarseTimeStepIsNamedInTheLog) {
+  TempDir dir;
+  const Result fast = rodd_to_end({"--batch", "--until", "0.02", "--config", small_config(dir, "a = 4.0\n")},
+                                  dir / "fast");
+  EXPECT_EQ(fast.code, 0) << fast.err;
+  EXPECT_TRUE(contains(fast.err, "dt = 0.0002 resolves a rod contact in about 10 steps")) << fast.err;
+  EXPECT_TRUE(contains(fast.err, "take dt <= 5e-05")) << fast.err;
+  const Result later = rodd_to_end({"--batch", "--until", "0.02", "--set", "0.01:a=4", "--config",
+                                    small_config(dir)}, dir / "later");
+  EXPECT_EQ(later.code, 0) << later.err;
+  EXPECT_TRUE(contains(later.err, "after a = 4.0: dt = 0.0002 resolves")) << later.err;
+  const Result fine = rodd_to_end({"--batch", "--until", "0.02", "--config", small_config(dir)}, dir / "fine");
+  EXPECT_EQ(fine.code, 0) << fine.err;
+  EXPECT_FALSE(contains(fine.err, "resolves a rod contact")) << fine.err;
+}
+
 // Item 14: a bound is printed as people write it, not as 309 digits.
 TEST(CommandLine, BoundsArePrintedShort) {
   TempDir dir;
