@@ -23,6 +23,7 @@ add_library(rods_engine
   src/durable_file.cpp
   src/simd.cpp
   src/time_step_advice.cpp
+  src/team_use.cpp
   src/worker_team.cpp)
 add_library(rods::engine ALIAS rods_engine)
 

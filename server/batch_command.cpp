@@ -91,6 +91,7 @@ int run_batch(const RunCommand& c, std::ostream& out) {
   // the first step boundary instead of killing the process (their default action).
   install_signal_handlers();
   check_restart_option(c);
+  check_environment();
   const Params config = load_config(c.config_path);
   std::vector<PendingChange> set_changes;
   try {

@@ -39,6 +39,7 @@ int serve(const RunCommand& c, const DaemonOptions& d) {
                                    "rodd.endpoint, checkpoints and the command journal (e.g. rodd --data-dir run)"};
   }
   check_restart_option(c);
+  check_environment();
   if (!c.set.empty()) {
     throw StartupError{kExitUsage, "--set is for --batch runs; steer the daemon with `rodctl set NAME "
                                    "VALUE --at-time T` or `rodctl cycle`"};

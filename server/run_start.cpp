@@ -1,5 +1,7 @@
 #include "run_start.hpp"
 #include "rods/build_id.hpp"
+#include "rods/simd.hpp"
+#include "rods/team_use.hpp"
 #include "rods/time_step_advice.hpp"
 
 #include <spdlog/spdlog.h>
@@ -163,6 +165,15 @@ void check_restart_option(const RunCommand& c) {
   if (c.restart.empty()) throw StartupError{kExitUsage, "--restart needs auto, never or a checkpoint path"};
   if (c.restart == "auto" && c.data_dir.empty()) {
     throw StartupError{kExitUsage, "--restart auto needs --data-dir (the directory to resume from)"};
+  }
+}
+
+void check_environment() {
+  try {
+    (void)simd_level();
+    (void)team_use();
+  } catch (const std::invalid_argument& err) {
+    throw StartupError{kExitUsage, std::string(err.what()) + " (unset it for the default, auto)"};
   }
 }
 

@@ -47,6 +47,11 @@ struct RunStart {
 // data directory is touched). Throws StartupError.
 void check_restart_option(const RunCommand& c);
 
+// Resolves the process-wide execution settings of the environment, RODS_SIMD (rods/simd.hpp)
+// and RODS_TEAM (rods/team_use.hpp), so that a bad value is a usage error (64) before anything
+// is touched, not an internal error when the first World is made. Throws StartupError.
+void check_environment();
+
 // Resolves --restart in `dir` (null: a batch run without --data-dir), checks the config against
 // the run's run.toml, applies --threads, and writes run.toml when the directory has none.
 // `steering` says how this mode changes live parameters (for the message that refuses a

@@ -15,7 +15,7 @@ include(GoogleTest)
 # process otherwise).
 function(rods_add_gtest)
   cmake_parse_arguments(T "WHOLE" "NAME;TIMEOUT" "SOURCES;LABELS;LIBS" ${ARGN})
-  add_executable(${T_NAME} ${T_SOURCES})
+  add_executable(${T_NAME} ${T_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/team_always.cpp)
   target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main rods::build_flags ${T_LIBS})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)

@@ -25,6 +25,7 @@
 #include "recording_bench.hpp"
 #include "rods/checkpoint.hpp"
 #include "rods/simd.hpp"
+#include "rods/team_use.hpp"
 #include "rods/world.hpp"
 
 namespace {
@@ -85,6 +86,8 @@ Timed time_steps(World& world, std::int64_t steps) {
   out.phases.rod_steps = after.rod_steps - before.rod_steps;
   out.phases.candidates = after.candidates - before.candidates;
   out.phases.contacts = after.contacts - before.contacts;
+  out.phases.steps = after.steps - before.steps;
+  out.phases.team_steps = after.team_steps - before.team_steps;
   return out;
 }
 
@@ -105,6 +108,12 @@ void print_phases(const Timed& t) {
   const auto candidates = static_cast<double>(t.phases.candidates);
   print_per_phase(t, "phase shares", "%.1f%%", 100.0 / total);
   print_per_phase(t, "phase ns per rod-step", "%.1f", 1e9 / rod_steps);
+  if (t.phases.team_steps > 0 && t.phases.steps > 0) {
+    // With two or more threads each step runs on the team or inline, as measured faster
+    // (engine/src/team_choice.hpp): the share says which the engine found to pay here.
+    std::printf("    steps on the worker team: %.1f%% (the rest on one thread, as measured faster)\n",
+                100.0 * static_cast<double>(t.phases.team_steps) / static_cast<double>(t.phases.steps));
+  }
   std::printf("    neighbour-list rebuilds: %.3f%% of rods per step\n",
               100.0 * static_cast<double>(t.phases.neighbour_rebuilds) / rod_steps);
   std::printf("    candidates %.1f and contacts %.1f per rod; force phase %.2f ns per candidate pair "
@@ -255,19 +264,22 @@ int main(int argc, char** argv) {
   bool scaling = true;
   double fill_time = 15.0;
   std::string simd_choice;  // empty: RODS_SIMD or auto
+  std::string team_choice;  // empty: RODS_TEAM or auto
   for (int k = 1; k < argc; ++k) {
     if (std::strcmp(argv[k], "--steps") == 0 && k + 1 < argc) timed_steps = std::atoll(argv[++k]);
     else if (std::strcmp(argv[k], "--no-scaling") == 0) scaling = false;
     else if (std::strcmp(argv[k], "--fill-time") == 0 && k + 1 < argc) fill_time = std::atof(argv[++k]);
     else if (std::strcmp(argv[k], "--simd") == 0 && k + 1 < argc) simd_choice = argv[++k];
+    else if (std::strcmp(argv[k], "--team") == 0 && k + 1 < argc) team_choice = argv[++k];
     else {
       std::fprintf(stderr, "usage: rods-bench [--steps N] [--fill-time T] [--no-scaling] "
-                           "[--simd off|avx2|avx512|auto]\n");
+                           "[--simd off|avx2|avx512|auto] [--team auto|always]\n");
       return 64;
     }
   }
   try {
     rods::set_simd(simd_choice.empty() ? rods::simd_level() : rods::resolve_simd(simd_choice));
+    rods::set_team_use(team_choice.empty() ? rods::team_use() : rods::resolve_team_use(team_choice));
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "rods-bench: %s\n", e.what());
     return 64;
@@ -286,6 +298,15 @@ int main(int argc, char** argv) {
   const std::array<Timed, 2> standard = time_one_and_two_threads(world, timed_steps);
   // Measured after the one-thread figure, so that no second thread has run before it.
   std::printf("  core-to-core round trip of a cache line: %.0f ns\n", core_round_trip_ns());
+  if (rods::team_use() == rods::TeamUse::kMeasured) {
+    // What the team alone gives here, beside the measured choice above (rods/team_use.hpp).
+    rods::set_team_use(rods::TeamUse::kAlways);
+    const Timed team = time_steps(world, timed_steps);
+    rods::set_team_use(rods::TeamUse::kMeasured);
+    std::printf("  2 threads, every step on the team (--team always): %.3g rod-steps/s (%.2f× one thread; "
+                "load %s)\n", team.rod_steps_per_s, team.rod_steps_per_s / standard[0].rod_steps_per_s,
+                load_average().c_str());
+  }
   if (simd != rods::SimdLevel::kScalar) {
     rods::set_simd(rods::SimdLevel::kScalar);
     Params p = world.params();

@@ -36,6 +36,7 @@ struct PhaseTimings {
   std::int64_t neighbour_rebuilds = 0;   // rods whose list was rebuilt
   std::int64_t candidates = 0;           // listed (rod, partner) entries the force phase examined
   std::int64_t contacts = 0;             // of those, touching (each pair counted from both rods)
+  std::int64_t team_steps = 0;           // steps run on the worker team (two or more threads)
 };
 
 // A rod that left the colony in a step: it divided, or its centre crossed an open end (MODEL.md

@@ -5,6 +5,7 @@
 #include "rods/world.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "contact_laws.hpp"
@@ -20,6 +21,7 @@
 #include "rods/simd.hpp"
 #include "rods/spatial_order.hpp"
 #include "step_failure.hpp"
+#include "team_choice.hpp"
 
 namespace rods {
 
@@ -34,6 +36,7 @@ struct World::Impl {
   NeighbourList neighbours;
   std::vector<ContactBody> bodies;        // (n) hot copy, rebuilt in kick_drift_grow
   GrowthFactors growth;                   // (n) e^{a_g dt}
+  TeamChoice team_choice;                 // team or inline, per step (team_choice.hpp)
   PairContacts pair_contacts;  // (pair_count) see NeighbourList::pair_index
   std::vector<ContactMoment> pair_moments;  // (pair_count) under sphere_chain, else empty
   VirialField virial;                     // (n) on sampling steps
@@ -48,6 +51,7 @@ struct World::Impl {
   Impl(const Params& p, WorldState s) : params(p), state(std::move(s)) {
     validate(params);
     (void)simd_level();  // a bad RODS_SIMD fails here, before the first step
+    (void)team_use();    // and a bad RODS_TEAM
     const std::string problem = check_state(state, params.Lx);
     if (!problem.empty()) throw std::invalid_argument("invalid state: " + problem);
     refresh_time();
@@ -64,9 +68,29 @@ struct World::Impl {
 
   void refresh_time() { state.time = state.time_at(state.step, params.dt); }
 
-  // One step of MODEL.md §6: the phase list, each phase timed.
+  // One step of MODEL.md §6: the phase list, each phase timed. With two or more threads the
+  // step runs on the team or on this thread alone, whichever team_choice measured faster (the
+  // same bits either way: worker_team.hpp); params.threads holds the choice for the step only.
   void step() {
     if (failed) throw SimulationError("the run stopped at an earlier error: " + failure);
+    const std::int64_t requested = params.threads;
+    const TeamUse use = team_use();
+    const std::int64_t used = team_choice.threads_for_next_step(requested, use);
+    struct RequestedThreads {
+      Params& p;
+      std::int64_t threads;
+      ~RequestedThreads() { p.threads = threads; }
+    } restore{params, requested};
+    params.threads = used;
+    const auto started = std::chrono::steady_clock::now();
+    run_step();
+    if (requested > 1 && use == TeamUse::kMeasured) {
+      team_choice.record(used, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    }
+    if (used > 1) timings.team_steps += 1;
+  }
+
+  void run_step() {
     const bool sample = state.time_at(state.step + 1, params.dt) + 0.5 * params.dt >=
                         state.next_sample_time(params.sample_interval);
     const std::size_t n_before = state.rods.size();

@@ -3,6 +3,8 @@
 // the nearest name, numbers are decimal and printed short, and both tell their build.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "e2e_support.hpp"
 #include "rods/build_id.hpp"
 
@@ -81,6 +83,23 @@ TEST(CommandLine, ACoarseTimeStepIsNamedInTheLog) {
   const Result fine = rodd_to_end({"--batch", "--until", "0.02", "--config", small_config(dir)}, dir / "fine");
   EXPECT_EQ(fine.code, 0) << fine.err;
   EXPECT_FALSE(contains(fine.err, "resolves a rod contact")) << fine.err;
+}
+
+// The environment's execution settings are checked before anything runs: a bad RODS_TEAM or
+// RODS_SIMD is a usage error naming the variable and the allowed values, not an internal one.
+TEST(CommandLine, ABadExecutionSettingInTheEnvironmentIsAUsageError) {
+  TempDir dir;
+  for (const char* variable : {"RODS_TEAM", "RODS_SIMD"}) {
+    const char* before = std::getenv(variable);
+    const std::string kept = before != nullptr ? before : "";
+    setenv(variable, "sometimes", 1);  // inherited by the rodd this test starts
+    const Result r = rodd_to_end({"--batch", "--until", "0.01", "--config", small_config(dir)},
+                                 dir / variable);
+    if (before != nullptr) setenv(variable, kept.c_str(), 1); else unsetenv(variable);
+    EXPECT_EQ(r.code, 64) << variable << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, std::string("environment variable ") + variable)) << r.err;
+    EXPECT_TRUE(contains(r.err, "'sometimes' is not one of")) << r.err;
+  }
 }
 
 // Item 14: a bound is printed as people write it, not as 309 digits.

@@ -10,6 +10,7 @@
 
 #include "../support/block_average.hpp"
 #include "rods/simd.hpp"
+#include "rods/team_use.hpp"
 #include "../support/test_world.hpp"
 
 namespace rods {
@@ -57,6 +58,18 @@ TEST(Determinism, SameStateHashForOneTwoAndThreeThreadsWithSimdOffAndOn) {
   set_simd(SimdLevel::kScalar);
   EXPECT_EQ(steered_run_hash(3), one_scalar) << "3 threads, scalar";
   set_simd(chosen);
+}
+
+// With the engine's own choice of team or one thread per step (rods/team_use.hpp; the suite
+// runs with "always"), a two-thread run switches between the two at every probe and still gives
+// the one-thread bits.
+TEST(Determinism, SameStateHashWhenEachStepsThreadsAreMeasured) {
+  const TeamUse chosen = team_use();
+  set_team_use(TeamUse::kAlways);
+  const std::uint64_t one = steered_run_hash(1);
+  set_team_use(TeamUse::kMeasured);
+  EXPECT_EQ(steered_run_hash(2), one);
+  set_team_use(chosen);
 }
 
 TEST(Determinism, BadSimdChoiceIsRejectedWithTheAllowedValues) {

@@ -1,0 +1,80 @@
+// Whether a step runs its loops on the worker team or on the calling thread alone, chosen by
+// measuring both from time to time.
+//
+// Why: results never depend on the thread count (worker_team.hpp), so the choice is only about
+// speed, and on this project's 2-core VM the answer changes with the host's placement of the
+// vCPUs. Where the two cores share a cache a standard step (~550 rods) runs 1.5 × faster on two
+// threads; where they share none, one loop of the team costs 1.1–1.7 µs to start and join against
+// 0.17 µs inline, a step runs ~7 loops, and two threads ran the standard channel at 0.74–0.92 ×
+// one thread (README, performance). At 5×10⁴ rods the team pays in both kinds of window (1.47 ×).
+// A fixed size threshold would lose one case or the other; a measurement does not.
+//
+// How: a cycle starts with a probe of kProbe/2 steps on the team, then kProbe/2 on the calling
+// thread; the rest of the cycle takes whichever had the smaller median step time. The probe
+// also sets its cycle's length: kMinCycle steps when it changed the choice (and for the first),
+// twice the previous cycle's (up to kMaxCycle) when it confirmed it — a misjudged probe costs
+// one short cycle, and a settled choice a probe's slower half once in up to kMaxCycle steps.
+// The first kWarm steps of each half are not counted: a step pays for the caches the other mode
+// left (its rows sit in the other core's cache, or in one core's), and steps alternated one by
+// one measured that switch, not the modes (every step then looked faster on the team). The
+// median ignores the odd expensive step (a spatial sort, an observable sample, a full list
+// rebuild) that lands in one half. With one thread requested nothing is measured.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "rods/team_use.hpp"
+
+namespace rods {
+
+class TeamChoice {
+ public:
+  static constexpr std::int64_t kMinCycle = 1024;   // steps between the starts of two probes,
+  static constexpr std::int64_t kMaxCycle = 16384;  // at first and at most
+  static constexpr std::int64_t kProbe = 64;    // steps of a probe, the first half on the team
+  static constexpr std::int64_t kWarm = 8;      // steps of each half not counted
+
+  // The threads the next step uses, for `requested` threads: `requested` or 1 (always
+  // `requested` under `use` kAlways, rods/team_use.hpp).
+  std::int64_t threads_for_next_step(std::int64_t requested, TeamUse use) {
+    if (requested <= 1) return 1;
+    if (use == TeamUse::kAlways) return requested;
+    const std::int64_t phase = position_;
+    if (phase < kProbe) return phase < kProbe / 2 ? requested : 1;
+    return team_pays_ ? requested : 1;
+  }
+
+  // After a step chosen under kMeasured: its wall time [s] and the threads it ran on.
+  void record(std::int64_t threads_used, double seconds) {
+    const std::int64_t phase = position_;
+    position_ = position_ + 1 < cycle_ ? position_ + 1 : 0;
+    if (phase >= kProbe) return;
+    if (phase % (kProbe / 2) >= kWarm) (threads_used > 1 ? team_ : inline_).push_back(seconds);
+    if (phase + 1 < kProbe) return;
+    const bool pays = median(team_) <= median(inline_);
+    cycle_ = pays == team_pays_ ? std::min(2 * cycle_, kMaxCycle) : kMinCycle;
+    team_pays_ = pays;
+    team_.clear();
+    inline_.clear();
+  }
+
+  // The choice the settled steps take now (for the benchmark's report and tests).
+  bool team_pays() const { return team_pays_; }
+
+ private:
+  static double median(std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  }
+
+  std::int64_t position_ = 0;  // steps recorded in this cycle
+  std::int64_t cycle_ = kMinCycle;
+  bool team_pays_ = true;      // until a probe says otherwise
+  std::vector<double> team_, inline_;
+};
+
+}  // namespace rods
