@@ -1,14 +1,13 @@
 #include "rods/simd.hpp"
 
-#include <atomic>
-#include <cstdlib>
 #include <stdexcept>
+
+#include "environment_setting.hpp"
 
 namespace rods {
 namespace {
 
-constexpr int kUnresolved = -1;
-std::atomic<int> current_level{kUnresolved};
+constinit EnvironmentSetting<SimdLevel> current_level("RODS_SIMD");
 
 }  // namespace
 
@@ -51,24 +50,14 @@ SimdLevel resolve_simd(std::string_view choice) {
 }
 
 SimdLevel simd_level() {
-  int level = current_level.load(std::memory_order_relaxed);
-  if (level == kUnresolved) {
-    const char* env = std::getenv("RODS_SIMD");
-    try {
-      level = static_cast<int>(resolve_simd(env != nullptr && *env != '\0' ? env : "auto"));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("environment variable RODS_SIMD: ") + e.what());
-    }
-    current_level.store(level, std::memory_order_relaxed);
-  }
-  return static_cast<SimdLevel>(level);
+  return current_level.get([](std::string_view choice) { return resolve_simd(choice); });
 }
 
 void set_simd(SimdLevel level) {
   if (!simd_supported(level)) {
     throw std::invalid_argument("simd " + simd_name(level) + ": not supported by this CPU");
   }
-  current_level.store(static_cast<int>(level), std::memory_order_relaxed);
+  current_level.set(level);
 }
 
 }  // namespace rods
