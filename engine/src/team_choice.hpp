@@ -9,16 +9,19 @@
 // one thread (README, performance). At 5×10⁴ rods the team pays in both kinds of window (1.47 ×).
 // A fixed size threshold would lose one case or the other; a measurement does not.
 //
-// How: a cycle starts with a probe of kProbe/2 steps on the team, then kProbe/2 on the calling
-// thread; the rest of the cycle takes whichever had the smaller median step time. The probe
-// also sets its cycle's length: kMinCycle steps when it changed the choice (and for the first),
-// twice the previous cycle's (up to kMaxCycle) when it confirmed it — a misjudged probe costs
-// one short cycle, and a settled choice a probe's slower half once in up to kMaxCycle steps.
-// The first kWarm steps of each half are not counted: a step pays for the caches the other mode
-// left (its rows sit in the other core's cache, or in one core's), and steps alternated one by
-// one measured that switch, not the modes (every step then looked faster on the team). The
-// median ignores the odd expensive step (a spatial sort, an observable sample, a full list
-// rebuild) that lands in one half. With one thread requested nothing is measured.
+// How: a cycle starts with a probe of kProbe steps in blocks of kBlock, alternately on the team
+// and on the calling thread alone (team, one, team, one: a slow drift of the machine's load
+// during the probe falls on both sides); the rest of the cycle runs on the team only if its
+// median step time beat the one-thread median by more than kMargin (near a tie one thread is
+// kept: it leaves the other core free). The probe also sets its cycle's length: kMinCycle
+// steps when it changed the choice (and for the first), twice the previous cycle's (up to
+// kMaxCycle) when it confirmed it — a misjudged probe costs one short cycle, and a settled
+// choice the slower side of a probe once in up to kMaxCycle steps. The first kWarm steps of
+// each block are not counted: a step pays for the caches the other mode left (its rows sit in
+// the other core's cache, or in one core's), and steps alternated one by one measured that
+// switch, not the modes (every step then looked faster on the team). The median ignores the
+// odd expensive step (a spatial sort, an observable sample, a full list rebuild). With one
+// thread requested nothing is measured.
 #pragma once
 
 #include <algorithm>
@@ -33,8 +36,10 @@ class TeamChoice {
  public:
   static constexpr std::int64_t kMinCycle = 1024;   // steps between the starts of two probes,
   static constexpr std::int64_t kMaxCycle = 16384;  // at first and at most
-  static constexpr std::int64_t kProbe = 64;    // steps of a probe, the first half on the team
-  static constexpr std::int64_t kWarm = 8;      // steps of each half not counted
+  static constexpr std::int64_t kProbe = 64;    // steps of a probe,
+  static constexpr std::int64_t kBlock = 16;    // in blocks, the even ones on the team
+  static constexpr std::int64_t kWarm = 4;      // steps of each block not counted
+  static constexpr double kMargin = 0.03;       // the team's median must be this much faster
 
   // The threads the next step uses, for `requested` threads: `requested` or 1 (always
   // `requested` under `use` kAlways, rods/team_use.hpp).
@@ -42,7 +47,7 @@ class TeamChoice {
     if (requested <= 1) return 1;
     if (use == TeamUse::kAlways) return requested;
     const std::int64_t phase = position_;
-    if (phase < kProbe) return phase < kProbe / 2 ? requested : 1;
+    if (phase < kProbe) return (phase / kBlock) % 2 == 0 ? requested : 1;
     return team_pays_ ? requested : 1;
   }
 
@@ -51,9 +56,9 @@ class TeamChoice {
     const std::int64_t phase = position_;
     position_ = position_ + 1 < cycle_ ? position_ + 1 : 0;
     if (phase >= kProbe) return;
-    if (phase % (kProbe / 2) >= kWarm) (threads_used > 1 ? team_ : inline_).push_back(seconds);
+    if (phase % kBlock >= kWarm) (threads_used > 1 ? team_ : inline_).push_back(seconds);
     if (phase + 1 < kProbe) return;
-    const bool pays = median(team_) <= median(inline_);
+    const bool pays = median(team_) * (1.0 + kMargin) < median(inline_);
     cycle_ = pays == team_pays_ ? std::min(2 * cycle_, kMaxCycle) : kMinCycle;
     team_pays_ = pays;
     team_.clear();

@@ -1,7 +1,8 @@
 // The measured choice between the worker team and one thread (engine/src/team_choice.hpp): a
-// probe of team steps then inline steps, the first of each half not counted, the faster median
-// kept for the rest of a cycle that doubles while the answer holds and restarts short when it
-// changes; nothing measured for one thread or under TeamUse::kAlways.
+// probe of alternating team and one-thread blocks, the first steps of each block not counted,
+// the team kept for the rest of a cycle only if its median is faster by the margin; the cycle
+// doubles while the answer holds and restarts short when it changes; nothing measured for one
+// thread or under TeamUse::kAlways.
 #include "team_choice.hpp"
 
 #include <gtest/gtest.h>
@@ -17,19 +18,18 @@ namespace {
 constexpr std::int64_t kHalf = TeamChoice::kProbe / 2;
 
 // Runs one cycle of `length` steps for 2 requested threads, timing team steps at `team_s` and
-// inline steps at `inline_s` (the first kWarm of each probe half at 1 s, which must not count).
+// inline steps at `inline_s` (the first kWarm of each probe block at 1 s, which must not count).
 // Returns how many of the cycle's steps ran on the team.
 std::int64_t run_cycle(TeamChoice& choice, std::int64_t length, double team_s, double inline_s) {
   std::int64_t on_team = 0;
   for (std::int64_t k = 0; k < length; ++k) {
     const std::int64_t used = choice.threads_for_next_step(2, TeamUse::kMeasured);
     EXPECT_TRUE(used == 1 || used == 2) << used;
-    if (k < kHalf) {
-      EXPECT_EQ(used, 2) << "step " << k << " of the probe's team half";
-    } else if (k < TeamChoice::kProbe) {
-      EXPECT_EQ(used, 1) << "step " << k << " of its inline half";
+    if (k < TeamChoice::kProbe) {
+      const bool team_block = (k / TeamChoice::kBlock) % 2 == 0;
+      EXPECT_EQ(used, team_block ? 2 : 1) << "step " << k << " of the probe";
     }
-    const bool warm = k < TeamChoice::kProbe && k % kHalf < TeamChoice::kWarm;
+    const bool warm = k < TeamChoice::kProbe && k % TeamChoice::kBlock < TeamChoice::kWarm;
     choice.record(used, warm ? 1.0 : (used > 1 ? team_s : inline_s));
     on_team += used > 1 ? 1 : 0;
   }
@@ -61,6 +61,16 @@ TEST(TeamChoice, TheLongestCycleIsBounded) {
     EXPECT_EQ(run_cycle(choice, length, 2e-4, 1e-4), kHalf) << "cycle " << k << " of " << length;
   }
   EXPECT_EQ(length, TeamChoice::kMaxCycle);
+}
+
+TEST(TeamChoice, ANearTieKeepsOneThread) {
+  TeamChoice choice;
+  // The team 2 % faster, within the margin: one thread is kept (it leaves the other core free).
+  EXPECT_EQ(run_cycle(choice, TeamChoice::kMinCycle, 0.98e-4, 1e-4), kHalf);
+  EXPECT_FALSE(choice.team_pays());
+  // 10 % faster: the team (the choice changed, so the cycle is short).
+  EXPECT_EQ(run_cycle(choice, TeamChoice::kMinCycle, 0.9e-4, 1e-4), TeamChoice::kMinCycle - kHalf);
+  EXPECT_TRUE(choice.team_pays());
 }
 
 TEST(TeamChoice, OneThreadOrAlwaysMeasuresNothing) {
