@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "contact_laws.hpp"
 
 namespace rods {
 namespace {
@@ -19,13 +20,12 @@ constexpr double kReferenceStiffness = 2e6;           // [mass/(d^0.5 time²)]
 
 double steps_per_contact(const Params& p) {
   if (p.overdamped) return std::numeric_limits<double>::infinity();
-  const double growth_scale = p.contact_scales_with_growth ? p.a * p.a : 1.0;
-  const double core = p.contact_core_overlap > 0.0 ? p.contact_core_stiffness : 0.0;
-  const double stiffness = std::max(p.k_n, core) * growth_scale;
-  const double speed_scale = std::max(p.a, 1e-12);  // v ∝ a; a > 0 is validated
+  // The stiffnesses as the step applies them (× a² under contact_scales_with_growth).
+  const ContactLaw law = contact_laws(p).rod;
+  const double stiffness = std::max(law.k_n, law.core_overlap > 0.0 ? law.core_stiffness : 0.0);
   const double contact_time = kReferenceContactTime *
                               std::pow(kReferenceStiffness / stiffness, 0.4) *
-                              std::pow(1.0 / speed_scale, 0.2);
+                              std::pow(1.0 / p.a, 0.2);  // speeds ∝ a (validated > 0)
   return contact_time / p.dt;
 }
 
