@@ -51,7 +51,11 @@ class TeamChoice {
     return team_pays_ ? requested : 1;
   }
 
-  // After a step chosen under kMeasured: its wall time [s] and the threads it ran on.
+  // Whether the next step belongs to a probe: only then does record() read its time.
+  bool probing() const { return position_ < kProbe; }
+
+  // After a step chosen under kMeasured: the threads it ran on and, in a probe, its wall
+  // time [s] (ignored otherwise).
   void record(std::int64_t threads_used, double seconds) {
     const std::int64_t phase = position_;
     position_ = position_ + 1 < cycle_ ? position_ + 1 : 0;

@@ -82,10 +82,14 @@ struct World::Impl {
       ~RequestedThreads() { p.threads = threads; }
     } restore{params, requested};
     params.threads = used;
-    const auto started = std::chrono::steady_clock::now();
+    const bool measured = requested > 1 && use == TeamUse::kMeasured;
+    const bool timed = measured && team_choice.probing();  // the clock only in a probe
+    const auto started = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     run_step();
-    if (requested > 1 && use == TeamUse::kMeasured) {
-      team_choice.record(used, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    if (measured) {
+      const double seconds =
+          timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() : 0.0;
+      team_choice.record(used, seconds);
     }
     if (used > 1) timings.team_steps += 1;
   }

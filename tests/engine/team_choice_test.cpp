@@ -29,8 +29,11 @@ std::int64_t run_cycle(TeamChoice& choice, std::int64_t length, double team_s, d
       const bool team_block = (k / TeamChoice::kBlock) % 2 == 0;
       EXPECT_EQ(used, team_block ? 2 : 1) << "step " << k << " of the probe";
     }
+    EXPECT_EQ(choice.probing(), k < TeamChoice::kProbe) << "step " << k;
     const bool warm = k < TeamChoice::kProbe && k % TeamChoice::kBlock < TeamChoice::kWarm;
-    choice.record(used, warm ? 1.0 : (used > 1 ? team_s : inline_s));
+    // Outside the probe the engine passes no time; a stray one must not count.
+    const double outside = k >= TeamChoice::kProbe ? 1.0 : 0.0;
+    choice.record(used, warm ? 1.0 : outside + (used > 1 ? team_s : inline_s));
     on_team += used > 1 ? 1 : 0;
   }
   return on_team;
