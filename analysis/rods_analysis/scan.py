@@ -669,8 +669,9 @@ def read_invocations(out: str) -> List[str]:
         return []
 
 
-def invocation_header(invocations: Sequence[str], last: str) -> List[str]:
-    """The head of scan.md: every recorded invocation, or ``last`` alone where none is."""
+def invocation_header(invocations: Sequence[str]) -> List[str]:
+    """The head of scan.md: every recorded invocation, oldest first; nothing for a directory
+    made before invocations were recorded."""
     if not invocations:
-        return [last]
+        return []
     return ["Made by these invocations, oldest first:", ""] + [f"- {line}" for line in invocations]
