@@ -9,6 +9,7 @@ add_library(rods_engine
   src/growth_division.cpp
   src/neighbour_grid.cpp
   src/neighbour_list.cpp
+  src/rod_axis.cpp
   src/kick_drift_grow.cpp
   src/pair_contacts.cpp
   src/sphere_chain.cpp
@@ -27,13 +28,14 @@ add_library(rods_engine
   src/worker_team.cpp)
 add_library(rods::engine ALIAS rods_engine)
 
-# The force loop's candidate kernel, once per instruction set (candidate_kernel.hpp): only these
-# two files are built with wider instructions, and the engine picks one at run time (simd.hpp).
+# The force loop's candidate kernel and the rods' axes, once per instruction set
+# (candidate_kernel.hpp, axis_kernel.hpp): only these files are built with wider instructions, and
+# the engine picks one build at run time (simd.hpp).
 foreach(kernel IN ITEMS "avx2;4;-mavx2" "avx512;8;-mavx512f")
   list(GET kernel 0 kernel_name)
   list(GET kernel 1 kernel_lanes)
   list(GET kernel 2 kernel_flag)
-  add_library(rods_kernel_${kernel_name} OBJECT src/candidate_kernel.cpp)
+  add_library(rods_kernel_${kernel_name} OBJECT src/candidate_kernel.cpp src/axis_kernel.cpp)
   target_compile_definitions(rods_kernel_${kernel_name} PRIVATE RODS_KERNEL_LANES=${kernel_lanes})
   target_compile_options(rods_kernel_${kernel_name} PRIVATE ${kernel_flag})
   target_include_directories(rods_kernel_${kernel_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,16 +4,14 @@
 
 #include <immintrin.h>  // the gathers; its functions are static inline, nothing links to them
 
-#ifndef RODS_KERNEL_LANES
-#error "RODS_KERNEL_LANES must be 4 or 8"
-#endif
+#include "kernel_lanes.hpp"
 
 namespace rods {
 namespace {
 
-constexpr int W = RODS_KERNEL_LANES;
-typedef double Vd __attribute__((vector_size(8 * W)));
-typedef long long Vm __attribute__((vector_size(8 * W)));
+using kernel_lanes::Vd;
+using kernel_lanes::Vm;
+using kernel_lanes::W;
 
 // std::max(a, b) and std::min(a, b) exactly: (a < b) ? b : a and (b < a) ? b : a.
 inline Vd max_of(Vd a, Vd b) { return a < b ? b : a; }

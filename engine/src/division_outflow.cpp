@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "growth_division.hpp"
+#include "rod_axis.hpp"
 #include "rod_shape.hpp"
 #include "rods/contact_geometry.hpp"
 #include "rows_where.hpp"
@@ -20,7 +21,7 @@ void reachable_segments(const Params& params, const RodStore& r, std::size_t i,
                         std::vector<Segment>& out) {
   const bool caps = params.length_includes_caps;
   auto segment = [&](std::size_t k) {
-    return Segment{{r.x[k], r.z[k]}, {std::cos(r.theta[k]), std::sin(r.theta[k])},
+    return Segment{{r.x[k], r.z[k]}, rod_axis(r.theta[k]),
                    half_length(r.length[k], caps)};
   };
   out.clear();

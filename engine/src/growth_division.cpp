@@ -10,6 +10,7 @@
 #include "division_load.hpp"
 #include "placement_grid.hpp"
 #include "random_stream.hpp"
+#include "rod_axis.hpp"
 #include "rod_shape.hpp"
 #include "rods/contact_geometry.hpp"
 #include "rods/overlap_depth.hpp"
@@ -65,7 +66,7 @@ Vec2 turned_centre(const Vec2& centre, const Vec2& parent_centre, const Vec2& u,
                    double offset, double h, double theta, bool about_inner_cap) {
   if (!about_inner_cap) return centre;
   const Vec2 pivot = parent_centre + (side * (offset - h)) * u;
-  return pivot + (side * h) * Vec2{std::cos(theta), std::sin(theta)};
+  return pivot + (side * h) * rod_axis(theta);
 }
 
 }  // namespace
@@ -88,7 +89,7 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
   // caps included this is MODEL.md's rule (length l/2 at ±l/4); with the caps excluded, halving
   // the cylinder length would put both daughters' caps on top of each other at the centre.
   const double extent = tip_to_tip(parent.length, caps);
-  const Vec2 u{std::cos(parent.theta), std::sin(parent.theta)};
+  const Vec2 u = rod_axis(parent.theta);
   const Vec2 r{parent.x, parent.z};
   // Under load the daughters overlap by δ0 at the middle and keep the parent's outer poles: each
   // spans (T + δ0)/2, centred at ±(T − δ0)/4 (the total length grows by δ0, MODEL.md §2).
@@ -128,7 +129,7 @@ std::array<Rod, 2> divide(const Rod& parent, const Params& p, std::int64_t first
         const double theta = parent.theta + by;
         return Segment{turned_centre(centre, r, u, side, offset, h, theta,
                                      p.division_kick_about_inner_cap),
-                       {std::cos(theta), std::sin(theta)}, h};
+                       rod_axis(theta), h};
       };
       if (division_kick_is_limited(p)) {
         const double half_width = 0.5 * p.Lx;
@@ -183,7 +184,7 @@ WorldState initial_state(const Params& p) {
       r.theta = std::numbers::pi * (draw.uniform() - 0.5);
       r.length = p.ell0 * (1.0 + draw.uniform());
       const Segment s{{r.x, r.z},
-                      {std::cos(r.theta), std::sin(r.theta)},
+                      rod_axis(r.theta),
                       half_length(r.length, p.length_includes_caps)};
       ok = !placed.overlaps_any(s);
       if (ok) placed.place(s);

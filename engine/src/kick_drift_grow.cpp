@@ -2,11 +2,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
+#include "rod_axis.hpp"
 #include "rod_shape.hpp"
 #include "worker_team.hpp"
 
 namespace rods {
+
+namespace {
+// The axes (cos θ, sin θ) of rows [begin, end), in a pass of their own over the angles so that
+// several rods are evaluated at a time (rod_axis.hpp).
+void fill_body_axes(const RodStore& r, std::size_t begin, std::size_t end,
+                    std::vector<ContactBody>& bodies) {
+  if (begin == end) return;
+  // ContactBody is 10 packed doubles (static_assert in rods/contact_law.hpp); ux, uz are the 3rd
+  // and 4th.
+  constexpr std::size_t kStride = sizeof(ContactBody) / sizeof(double);
+  double* row = reinterpret_cast<double*>(bodies.data()) + begin * kStride;
+  fill_rod_axes(&r.theta[begin], end - begin, row + offsetof(ContactBody, ux) / sizeof(double),
+                row + offsetof(ContactBody, uz) / sizeof(double), kStride);
+}
+
+// The multiplier of a_g this step: the growth arrest's, or exactly 1 when it is off.
+double arrest_of(const GrowthFactors& growth, std::size_t i) {
+  return growth.arrest.empty() ? 1.0 : growth.arrest[i];
+}
+}  // namespace
 
 void GrowthFactors::refresh(const RodStore& r, double step_dt) {
   if (dt == step_dt && factor.size() == r.size()) return;
@@ -18,19 +40,14 @@ void GrowthFactors::refresh(const RodStore& r, double step_dt) {
 void fill_bodies_at_rest(const Params& params, const RodStore& r, std::vector<ContactBody>& bodies) {
   bodies.resize(r.size());
   for (std::size_t i = 0; i < r.size(); ++i) {
-    bodies[i] = ContactBody{r.x[i], r.z[i], std::cos(r.theta[i]), std::sin(r.theta[i]),
+    bodies[i] = ContactBody{r.x[i], r.z[i], 0.0, 0.0,
                             half_length(r.length[i], params.length_includes_caps),
                             r.vx[i], r.vz[i], r.omega[i], r.growth_rate[i],
                             rod_mass(r.length[i], params)};
   }
+  fill_body_axes(r, 0, r.size(), bodies);
 }
 
-namespace {
-// The multiplier of a_g this step: the growth arrest's, or exactly 1 when it is off.
-double arrest_of(const GrowthFactors& growth, std::size_t i) {
-  return growth.arrest.empty() ? 1.0 : growth.arrest[i];
-}
-}  // namespace
 
 // Velocity Verlet's first half kick, drift, and growth l ← l e^{a_g dt} (MODEL.md §6).
 void kick_drift_grow(const Params& params, const GrowthFactors& growth, RodStore& r,
@@ -70,11 +87,12 @@ void kick_drift_grow(const Params& params, const GrowthFactors& growth, RodStore
       const double h_new = half_length(r.length[i], caps);
       neighbours.add_motion(i, std::sqrt(dx * dx + dz * dz) + h_old * std::fabs(dtheta) +
                                    std::fabs(h_new - h_old));
-      bodies[i] = ContactBody{r.x[i], r.z[i], std::cos(r.theta[i]), std::sin(r.theta[i]), h_new,
+      bodies[i] = ContactBody{r.x[i], r.z[i], 0.0, 0.0, h_new,
                               vx + half * ax, vz + half * az, w + half * aw,
                               growth_in_contacts ? r.growth_rate[i] * arrest_of(growth, i) : 0.0,
                               rod_mass(r.length[i], params)};
     }
+    fill_body_axes(r, begin, end, bodies);
   });
 }
 

@@ -18,6 +18,7 @@
 #include "recorder_buffers.hpp"
 #include "recorder_file.hpp"
 #include "recorder_layout.hpp"
+#include "rod_axis.hpp"
 #include "rods/spatial_order.hpp"
 
 namespace rods {
@@ -112,8 +113,9 @@ struct Recorder::Impl {
       fr.parent_id[out] = r.parent_id[i];
       fr.columns[0][2 * out] = r.x[i];
       fr.columns[0][2 * out + 1] = r.z[i];
-      fr.columns[1][2 * out] = std::cos(r.theta[i]);
-      fr.columns[1][2 * out + 1] = std::sin(r.theta[i]);
+      const Vec2 axis = rod_axis(r.theta[i]);  // the axis the engine's contacts used
+      fr.columns[1][2 * out] = axis.x;
+      fr.columns[1][2 * out + 1] = axis.z;
       fr.columns[2][2 * out] = r.vx[i];
       fr.columns[2][2 * out + 1] = r.vz[i];
       fr.columns[3][out] = r.length[i];
