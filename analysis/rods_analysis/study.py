@@ -27,14 +27,23 @@ import os
 from dataclasses import asdict, dataclass, replace
 from typing import Dict, List, Sequence, Tuple, Union
 
+# The study's time step at a = 1 (each run takes kStudyDt / a): 4×10⁻⁴, twice the engine's
+# default 2×10⁻⁴. Measured on the full channel (analysis/CALIBRATION.md, "The study's time
+# step"): ⟨Q⟩, N, N_c, P_x, P_z and the deepest overlaps at ℓ0 = 2, μ = 0 and ℓ0 = 4, μ = 0.1 and
+# 0.8 are those of 2×10⁻⁴ within the runs' scatter; tests/physics/determinism_test.cpp checks the
+# time averages on a 30 × 30 channel over four seeds. It resolves a contact in ~20 steps by the
+# Hertz estimate (docs/MODEL.md §6: rodd's advice warns below 20) and takes 1.7–1.8 × less wall
+# time per time unit.
+kStudyDt = 4.0e-4
+kEngineDefaultDt = 2.0e-4  # what rodd takes for a run whose params leave dt out
 # The engine's cost model for scheduling and time estimates: a full channel holds about one rod
 # per 1.36 ℓ0 of area (measured: 115 rods at ℓ0 = 4 in 25 × 25, 300 at ℓ0 = 1.5, 564 at ℓ0 = 4 in
-# 55 × 55), and one thread advances ~6.8×10⁶ rod-steps per second at dt = 2×10⁻⁴ (rods-bench's
-# rod_steps_per_s_1thread at 3b5e974 on the 2-core VM: 6.84–6.86×10⁶ in a fast and a slow window
-# of the VM, README "Performance"; 5.4×10⁶ at e3bf39a, 4.3×10⁶ at 23b92ed).
+# 55 × 55), and one thread advances ~6.0×10⁶ rod-steps per second at kStudyDt (measured at
+# 8856766: 300-time-unit runs of the full channel two at a time on the 2-core VM, 5.9×10⁶ at
+# ℓ0 = 4 and 6.4×10⁶ at ℓ0 = 2; 6.9–7.0×10⁶ at dt = 2×10⁻⁴, where a step moves the rods half as
+# far and rebuilds fewer lists).
 kAreaPerRodOverEll0 = 1.36
-kRodStepsPerSecond = 6.8e6
-kDefaultDt = 2.0e-4
+kRodStepsPerSecond = 6.0e6
 kDefaultChannel = 55.0  # the engine's default L_x = L_z, for a run whose params leave them out
 
 
@@ -157,7 +166,7 @@ class RunSpec:
 
     def cost_seconds(self) -> float:
         """Estimated single-thread wall time (the filling phase counted as full)."""
-        dt = float(self.params.get("dt", kDefaultDt))
+        dt = float(self.params.get("dt", kEngineDefaultDt))
         return self.expected_rods() * (self.until / dt) / kRodStepsPerSecond
 
 
@@ -186,7 +195,7 @@ def _common(scale: Scale, ell0: float, a: float, mu: float, seed: int) -> Dict[s
         "Lz": scale.lz,
         "ell0": ell0,
         "a": a,
-        "dt": kDefaultDt / a,
+        "dt": kStudyDt / a,
         "mu": mu,
         "seed": seed,
         "N0": scale.n0,

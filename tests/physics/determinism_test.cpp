@@ -134,28 +134,40 @@ Averages averages_at(double dt) {
           testing::mean_and_error(per_seed[2])};
 }
 
-TEST(DtConvergence, HalvingDtChangesTimeAveragesByLessThanTheirErrors) {
+// |a − b| within 3 combined standard errors for Q, σ_zz and σ_xx.
+void expect_same_averages(const Averages& a, const Averages& b, const char* what) {
+  auto within = [](const testing::MeanError& x, const testing::MeanError& y) {
+    return std::fabs(x.mean - y.mean) <= 3 * std::hypot(x.error, y.error);
+  };
+  EXPECT_TRUE(within(a.q, b.q)) << what << ": Q " << a.q.mean << "±" << a.q.error << " vs "
+                                << b.q.mean << "±" << b.q.error;
+  EXPECT_TRUE(within(a.sigma_zz, b.sigma_zz))
+      << what << ": σ_zz " << a.sigma_zz.mean << "±" << a.sigma_zz.error << " vs "
+      << b.sigma_zz.mean << "±" << b.sigma_zz.error;
+  EXPECT_TRUE(within(a.sigma_xx, b.sigma_xx))
+      << what << ": σ_xx " << a.sigma_xx.mean << "±" << a.sigma_xx.error << " vs "
+      << b.sigma_xx.mean << "±" << b.sigma_xx.error;
+}
+
+// The engine's default dt against half of it, and the study's dt (twice the default,
+// analysis/rods_analysis/study.py kStudyDt, measured on the full channel in
+// analysis/CALIBRATION.md) against the default.
+TEST(DtConvergence, HalvingOrDoublingTheDefaultDtChangesTimeAveragesByLessThanTheirErrors) {
   // The trajectories decorrelate (the dynamics is chaotic), so the averages are compared
   // statistically, over four seeds at each dt: the difference must lie within 3 combined
   // standard errors.
   const Averages coarse = averages_at(2e-4);
   const Averages fine = averages_at(1e-4);
-  auto within = [](const testing::MeanError& a, const testing::MeanError& b) {
-    return std::fabs(a.mean - b.mean) <= 3 * std::hypot(a.error, b.error);
-  };
-  EXPECT_TRUE(within(coarse.q, fine.q)) << coarse.q.mean << "±" << coarse.q.error << " vs "
-                                        << fine.q.mean << "±" << fine.q.error;
-  EXPECT_TRUE(within(coarse.sigma_zz, fine.sigma_zz))
-      << coarse.sigma_zz.mean << "±" << coarse.sigma_zz.error << " vs " << fine.sigma_zz.mean
-      << "±" << fine.sigma_zz.error;
-  EXPECT_TRUE(within(coarse.sigma_xx, fine.sigma_xx))
-      << coarse.sigma_xx.mean << "±" << coarse.sigma_xx.error << " vs " << fine.sigma_xx.mean
-      << "±" << fine.sigma_xx.error;
+  const Averages study = averages_at(4e-4);
+  expect_same_averages(coarse, fine, "dt 2e-4 against 1e-4");
+  expect_same_averages(study, coarse, "dt 4e-4 (the study's) against 2e-4");
   EXPECT_GT(coarse.sigma_zz.error, 0.0);
   // A check that can fail: the errors stay small against the averages' scale (σ_zz to a few
   // per cent), so "within 3 errors" is not satisfied by errors as large as the averages.
-  EXPECT_LT(coarse.sigma_zz.error, 0.05 * std::fabs(coarse.sigma_zz.mean));
-  EXPECT_LT(coarse.q.error, 0.005);
+  for (const Averages* a : {&coarse, &study}) {
+    EXPECT_LT(a->sigma_zz.error, 0.05 * std::fabs(a->sigma_zz.mean));
+    EXPECT_LT(a->q.error, 0.005);
+  }
 }
 
 }  // namespace
