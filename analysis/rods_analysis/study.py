@@ -38,12 +38,19 @@ kStudyDt = 4.0e-4
 kEngineDefaultDt = 2.0e-4  # what rodd takes for a run whose params leave dt out
 # The engine's cost model for scheduling and time estimates: a full channel holds about one rod
 # per 1.36 ℓ0 of area (measured: 115 rods at ℓ0 = 4 in 25 × 25, 300 at ℓ0 = 1.5, 564 at ℓ0 = 4 in
-# 55 × 55), and one thread advances ~6.0×10⁶ rod-steps per second at kStudyDt (measured at
+# 55 × 55), and the rate of one thread at kStudyDt, in rod-steps per second (measured at
 # 8856766: 300-time-unit runs of the full channel two at a time on the 2-core VM, 5.9×10⁶ at
 # ℓ0 = 4 and 6.4×10⁶ at ℓ0 = 2; 6.9–7.0×10⁶ at dt = 2×10⁻⁴, where a step moves the rods half as
-# far and rebuilds fewer lists).
+# far and rebuilds fewer lists) with the engine's neighbour skin of 0.5 d, and ×1.05 with the
+# study's kStudySkin: ~6.3×10⁶.
 kAreaPerRodOverEll0 = 1.36
-kRodStepsPerSecond = 6.0e6
+kRodStepsPerSecond = 6.3e6
+# The study's Verlet-list skin [d] (performance only: the same bits at any skin). At kStudyDt a
+# step moves the rods twice as far as at the engine's default dt, and the default skin of 0.5 d
+# rebuilds lists more often than pays: rodd --batch to t = 60 of the default channel at
+# dt = 4×10⁻⁴, two runs at a time, took 11.28–11.34 s at 0.7 and 0.85 d against 11.84–12.00 s at
+# 0.5, 11.56–11.63 at 0.6 and 12.48 at 0.35 (the same state hash at every skin).
+kStudySkin = 0.7
 kDefaultChannel = 55.0  # the engine's default L_x = L_z, for a run whose params leave them out
 
 
@@ -196,6 +203,7 @@ def _common(scale: Scale, ell0: float, a: float, mu: float, seed: int) -> Dict[s
         "ell0": ell0,
         "a": a,
         "dt": kStudyDt / a,
+        "neighbour_skin": kStudySkin,
         "mu": mu,
         "seed": seed,
         "N0": scale.n0,
