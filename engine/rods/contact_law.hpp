@@ -47,10 +47,16 @@ inline double normal_force(const ContactLaw& law, double delta, double v_n, doub
 // F_t = −min(γ_t m_eff δ^{1/2} |v_t|, ν F_n) · v_t/|v_t|: dynamic Coulomb friction, no history.
 inline Vec2 tangential_force(const ContactLaw& law, double delta, Vec2 v_t, double m_eff,
                              double f_n) {
-  const double speed = std::sqrt(norm2(v_t));
-  if (speed == 0.0) return {};
+  const double speed2 = norm2(v_t);
+  if (speed2 == 0.0) return {};
+  const double cap = law.friction * f_n;
+  // ν = 0 (the default) or F_n = 0: the cap is +0 and the magnitude min(viscous ≥ 0, +0) is +0,
+  // so the law gives (−0/|v_t|) v_t = (−0) v_t — returned without the square root and the
+  // division, which cost a quarter of a contact; the same bits, NaN in v_t included.
+  if (cap == 0.0) return (-0.0) * v_t;
+  const double speed = std::sqrt(speed2);
   const double viscous = law.gamma_t * m_eff * std::sqrt(delta) * speed;
-  const double magnitude = std::min(viscous, law.friction * f_n);
+  const double magnitude = std::min(viscous, cap);
   return (-magnitude / speed) * v_t;
 }
 

@@ -2,7 +2,10 @@
 // contact evaluators.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "rods/contact_law.hpp"
@@ -103,6 +106,41 @@ TEST(ContactLaw, TangentialForceNeverExceedsCoulombCap) {
   }
   // ν = 0 (the default): no tangential force at all.
   EXPECT_EQ(norm2(tangential_force(kLaw, 1e-3, {3.0, 4.0}, 2.0, 100.0)), 0.0);
+}
+
+// With a zero cap (ν = 0, or F_n = 0) the law skips its square root and division: the result
+// must be the general formula's to the bit, signs of zero included (they reach the force sums).
+TEST(ContactLaw, ZeroCapShortcutGivesTheGeneralFormulasBits) {
+  auto general = [](const ContactLaw& law, double delta, Vec2 v_t, double m_eff, double f_n) {
+    const double speed = std::sqrt(norm2(v_t));
+    if (speed == 0.0) return Vec2{};
+    const double viscous = law.gamma_t * m_eff * std::sqrt(delta) * speed;
+    return (-std::min(viscous, law.friction * f_n) / speed) * v_t;
+  };
+  auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> speed(-50.0, 50.0);
+  int cases = 0;
+  for (int k = 0; k < 2000; ++k) {
+    for (const double nu : {0.0, 0.4}) {
+      for (const double f_n : {0.0, 37.5}) {
+        ContactLaw law = kLaw;
+        law.friction = nu;
+        // Components of either sign, and exact zeros in one component.
+        Vec2 v_t{speed(rng), speed(rng)};
+        if (k % 7 == 0) v_t.x = 0.0;
+        if (k % 11 == 0) v_t.z = -0.0;
+        const Vec2 got = tangential_force(law, 1e-3, v_t, 2.0, f_n);
+        const Vec2 want = general(law, 1e-3, v_t, 2.0, f_n);
+        ASSERT_EQ(bits(got.x), bits(want.x)) << nu << " " << f_n << " " << v_t.x << " " << v_t.z;
+        ASSERT_EQ(bits(got.z), bits(want.z)) << nu << " " << f_n << " " << v_t.x << " " << v_t.z;
+        cases += nu * f_n == 0.0 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 6000);  // three of the four (ν, F_n) pairs take the shortcut
+  const Vec2 at_rest = tangential_force(kLaw, 1e-3, {0.0, 0.0}, 2.0, 10.0);
+  EXPECT_EQ(bits(at_rest.x), bits(0.0));
 }
 
 TEST(ContactLaw, PairForceIsExactlyAntisymmetricAndTorquesFollowTheArm) {
