@@ -48,7 +48,6 @@ void fill_bodies_at_rest(const Params& params, const RodStore& r, std::vector<Co
   fill_body_axes(r, 0, r.size(), bodies);
 }
 
-
 // Velocity Verlet's first half kick, drift, and growth l ← l e^{a_g dt} (MODEL.md §6).
 void kick_drift_grow(const Params& params, const GrowthFactors& growth, RodStore& r,
                      NeighbourList& neighbours, std::vector<ContactBody>& bodies) {
