@@ -8,15 +8,19 @@
 namespace rods {
 namespace {
 
-// The centres' bounding box and the longest half length, of one part of the rods or of all.
+// The centres' bounding box and the largest half extents of an axis along x and z, h|u_x| and
+// h|u_z|, of one part of the rods or of all.
 struct Extent {
-  double h_max = 0, xmin = 0, xmax = 0, zmin = 0, zmax = 0;
+  double reach_x = 0, reach_z = 0, xmin = 0, xmax = 0, zmin = 0, zmax = 0;
   bool empty = true;
 
-  void add(const ContactBody& b) { add(Extent{b.h, b.x, b.x, b.z, b.z, false}); }
+  void add(const ContactBody& b) {
+    add(Extent{b.h * std::fabs(b.ux), b.h * std::fabs(b.uz), b.x, b.x, b.z, b.z, false});
+  }
   void add(const Extent& e) {
     if (e.empty) return;
-    h_max = std::max(h_max, e.h_max);
+    reach_x = std::max(reach_x, e.reach_x);
+    reach_z = std::max(reach_z, e.reach_z);
     xmin = empty ? e.xmin : std::min(xmin, e.xmin);
     xmax = empty ? e.xmax : std::max(xmax, e.xmax);
     zmin = empty ? e.zmin : std::min(zmin, e.zmin);
@@ -39,16 +43,18 @@ void NeighbourGrid::build(const std::vector<ContactBody>& bodies, double cutoff,
   });
   Extent all;
   for (const Extent& e : per_part) all.add(e);
-  cell = 2.0 * all.h_max + cutoff + 4.0 * margin;
+  cell_x = 2.0 * all.reach_x + cutoff + 4.0 * margin;
+  cell_z = 2.0 * all.reach_z + cutoff + 4.0 * margin;
   // Keep the grid no larger than a few cells per rod, whatever the spread of the centres.
   const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
-  while (((all.xmax - all.xmin) / cell + 1.0) * ((all.zmax - all.zmin) / cell + 1.0) > max_cells) {
-    cell *= 2.0;
+  while (((all.xmax - all.xmin) / cell_x + 1.0) * ((all.zmax - all.zmin) / cell_z + 1.0) > max_cells) {
+    cell_x *= 2.0;
+    cell_z *= 2.0;
   }
   x0 = all.xmin;
   z0 = all.zmin;
-  nx = static_cast<std::int64_t>((all.xmax - all.xmin) / cell) + 1;
-  nz = static_cast<std::int64_t>((all.zmax - all.zmin) / cell) + 1;
+  nx = static_cast<std::int64_t>((all.xmax - all.xmin) / cell_x) + 1;
+  nz = static_cast<std::int64_t>((all.zmax - all.zmin) / cell_z) + 1;
   rod_cell_x.resize(n);
   rod_cell_z.resize(n);
   box.resize(4 * n);
@@ -57,9 +63,9 @@ void NeighbourGrid::build(const std::vector<ContactBody>& bodies, double cutoff,
     for (std::size_t i = begin; i < end; ++i) {
       const ContactBody& b = bodies[i];
       rod_cell_x[i] = static_cast<std::int32_t>(
-          std::min<std::int64_t>(nx - 1, static_cast<std::int64_t>((b.x - x0) / cell)));
+          std::min<std::int64_t>(nx - 1, static_cast<std::int64_t>((b.x - x0) / cell_x)));
       rod_cell_z[i] = static_cast<std::int32_t>(
-          std::min<std::int64_t>(nz - 1, static_cast<std::int64_t>((b.z - z0) / cell)));
+          std::min<std::int64_t>(nz - 1, static_cast<std::int64_t>((b.z - z0) / cell_z)));
       const double ex = b.h * std::fabs(b.ux) + half;
       const double ez = b.h * std::fabs(b.uz) + half;
       box[4 * i + 0] = b.x - ex;

@@ -52,100 +52,109 @@ void expect_rows_sorted_and_symmetric(const NeighbourList& list) {
 
 TEST(NeighbourList, RebuildListsExactlyThePairsWithinCutoff) {
   std::mt19937_64 rng(1);
-  const auto bodies = random_bodies(rng, 400, 25.0);
-  NeighbourList list;
-  const double skin = 0.5;
-  list.rebuild_all(bodies, skin, 2);
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    for (std::size_t j = 0; j < bodies.size(); ++j) {
-      if (i == j) continue;
-      EXPECT_EQ(listed(list, i, j), axis_distance(bodies[i], bodies[j]) < 1.0 + skin) << i << "," << j;
+  // Any angle (square cells), and rods along z (cells narrow across them, neighbour_grid.hpp).
+  for (const auto& bodies : {random_bodies(rng, 400, 25.0),
+                             testing::aligned_bodies(rng, 400, 12.0, 25.0, 0.1)}) {
+    NeighbourList list;
+    const double skin = 0.5;
+    list.rebuild_all(bodies, skin, 2);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      for (std::size_t j = 0; j < bodies.size(); ++j) {
+        if (i == j) continue;
+        EXPECT_EQ(listed(list, i, j), axis_distance(bodies[i], bodies[j]) < 1.0 + skin) << i << "," << j;
+      }
     }
+    expect_rows_sorted_and_symmetric(list);
   }
-  expect_rows_sorted_and_symmetric(list);
 }
 
 TEST(NeighbourList, PartialUpdatesNeverMissAContact) {
   // Random walks with rotation and growth, reporting each step's motion bound like the engine
   // does: at every step every pair closer than d must be listed.
+  // Any angle, and rods along z whose turning widens the grid's narrow cells (neighbour_grid.hpp).
   std::mt19937_64 rng(2);
-  auto bodies = random_bodies(rng, 300, 15.0);
-  NeighbourList list;
-  const double skin = 0.4;
-  list.rebuild_all(bodies, skin, 1);
-  std::normal_distribution<double> step(0.0, 0.02);
-  std::uniform_real_distribution<double> fast(0.0, 1.0);
-  std::size_t rebuilt = 0;
-  for (int s = 0; s < 300; ++s) {
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      ContactBody& b = bodies[i];
-      const double scale = i % 10 == 0 ? 5.0 : 1.0;  // some rods move much faster
-      const double dx = scale * step(rng), dz = scale * step(rng), dth = step(rng);
-      const double dh = 0.01 * fast(rng);
-      b.x += dx;
-      b.z += dz;
-      const double th = std::atan2(b.uz, b.ux) + dth;
-      b.ux = std::cos(th);
-      b.uz = std::sin(th);
-      list.add_motion(i, std::sqrt(dx * dx + dz * dz) + b.h * std::fabs(dth) + dh);
-      b.h += dh;
-    }
-    rebuilt += list.update(bodies, skin, 2);
-    if (s % 7 == 0) list.refresh_pair_index(2);
-    expect_rows_sorted_and_symmetric(list);
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      for (std::size_t j = i + 1; j < bodies.size(); ++j) {
-        if (axis_distance(bodies[i], bodies[j]) < 1.0) {
-          ASSERT_TRUE(listed(list, i, j) && listed(list, j, i)) << "step " << s << " pair " << i << "," << j;
+  for (auto bodies :
+       {random_bodies(rng, 300, 15.0), testing::aligned_bodies(rng, 300, 8.0, 15.0, 0.05)}) {
+    NeighbourList list;
+    const double skin = 0.4;
+    list.rebuild_all(bodies, skin, 1);
+    std::normal_distribution<double> step(0.0, 0.02);
+    std::uniform_real_distribution<double> fast(0.0, 1.0);
+    std::size_t rebuilt = 0;
+    for (int s = 0; s < 300; ++s) {
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        ContactBody& b = bodies[i];
+        const double scale = i % 10 == 0 ? 5.0 : 1.0;  // some rods move much faster
+        const double dx = scale * step(rng), dz = scale * step(rng), dth = step(rng);
+        const double dh = 0.01 * fast(rng);
+        b.x += dx;
+        b.z += dz;
+        const double th = std::atan2(b.uz, b.ux) + dth;
+        b.ux = std::cos(th);
+        b.uz = std::sin(th);
+        list.add_motion(i, std::sqrt(dx * dx + dz * dz) + b.h * std::fabs(dth) + dh);
+        b.h += dh;
+      }
+      rebuilt += list.update(bodies, skin, 2);
+      if (s % 7 == 0) list.refresh_pair_index(2);
+      expect_rows_sorted_and_symmetric(list);
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        for (std::size_t j = i + 1; j < bodies.size(); ++j) {
+          if (axis_distance(bodies[i], bodies[j]) < 1.0) {
+            ASSERT_TRUE(listed(list, i, j) && listed(list, j, i)) << "step " << s << " pair " << i << "," << j;
+          }
         }
       }
     }
+    EXPECT_GT(rebuilt, 0u);  // the test exercised partial rebuilds
+    expect_rows_sorted_and_symmetric(list);
   }
-  EXPECT_GT(rebuilt, 0u);  // the test exercised partial rebuilds
-  expect_rows_sorted_and_symmetric(list);
 }
 
 TEST(NeighbourList, AReusedGridListsExactlyWhatAFreshGridWould) {
   // Two lists with the same history, one forced to build its grid at every update: under motion
   // up to the reuse margin and beyond, with growth, every row and slot stays the same, and the
   // first did reuse its grid (fewer builds).
+  // Any angle, and dense rods along z, whose cells are narrow across them and widen as they turn.
   std::mt19937_64 rng(5);
-  auto bodies = random_bodies(rng, 300, 15.0);
-  NeighbourList reused, fresh;
-  const double skin = 0.4;
-  reused.rebuild_all(bodies, skin, 2);
-  fresh.rebuild_all(bodies, skin, 2);
-  std::normal_distribution<double> step(0.0, 0.002);  // the engine's ~0.005 d per step at the ends
-  std::size_t rebuilt = 0;
-  for (int s = 0; s < 400; ++s) {
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      ContactBody& b = bodies[i];
-      const double scale = i % 10 == 0 ? 4.0 : 1.0;
-      const double dx = scale * step(rng), dz = scale * step(rng), dth = 0.5 * step(rng);
-      const double dh = 0.0005;
-      b.x += dx;
-      b.z += dz;
-      const double th = std::atan2(b.uz, b.ux) + dth;
-      b.ux = std::cos(th);
-      b.uz = std::sin(th);
-      const double bound = std::sqrt(dx * dx + dz * dz) + b.h * std::fabs(dth) + dh;
-      reused.add_motion(i, bound);
-      fresh.add_motion(i, bound);
-      b.h += dh;
-    }
-    fresh.forget_grid();
-    rebuilt += reused.update(bodies, skin, 2);
-    fresh.update(bodies, skin, 2);
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      ASSERT_EQ(reused.partner_count(i), fresh.partner_count(i)) << "step " << s << " rod " << i;
-      for (std::int32_t k = 0; k < reused.partner_count(i); ++k) {
-        ASSERT_EQ(reused.partners(i)[k], fresh.partners(i)[k]) << "step " << s << " rod " << i;
-        ASSERT_EQ(reused.pair_index(i)[k], fresh.pair_index(i)[k]) << "step " << s << " rod " << i;
+  for (auto bodies :
+       {random_bodies(rng, 300, 15.0), testing::aligned_bodies(rng, 600, 8.0, 15.0, 0.02)}) {
+    NeighbourList reused, fresh;
+    const double skin = 0.4;
+    reused.rebuild_all(bodies, skin, 2);
+    fresh.rebuild_all(bodies, skin, 2);
+    std::normal_distribution<double> step(0.0, 0.002);  // the engine's ~0.005 d per step at the ends
+    std::size_t rebuilt = 0;
+    for (int s = 0; s < 400; ++s) {
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        ContactBody& b = bodies[i];
+        const double scale = i % 10 == 0 ? 4.0 : 1.0;
+        const double dx = scale * step(rng), dz = scale * step(rng), dth = 0.5 * step(rng);
+        const double dh = 0.0005;
+        b.x += dx;
+        b.z += dz;
+        const double th = std::atan2(b.uz, b.ux) + dth;
+        b.ux = std::cos(th);
+        b.uz = std::sin(th);
+        const double bound = std::sqrt(dx * dx + dz * dz) + b.h * std::fabs(dth) + dh;
+        reused.add_motion(i, bound);
+        fresh.add_motion(i, bound);
+        b.h += dh;
+      }
+      fresh.forget_grid();
+      rebuilt += reused.update(bodies, skin, 2);
+      fresh.update(bodies, skin, 2);
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        ASSERT_EQ(reused.partner_count(i), fresh.partner_count(i)) << "step " << s << " rod " << i;
+        for (std::int32_t k = 0; k < reused.partner_count(i); ++k) {
+          ASSERT_EQ(reused.partners(i)[k], fresh.partners(i)[k]) << "step " << s << " rod " << i;
+          ASSERT_EQ(reused.pair_index(i)[k], fresh.pair_index(i)[k]) << "step " << s << " rod " << i;
+        }
       }
     }
+    EXPECT_GT(rebuilt, 100u);
+    EXPECT_LT(reused.grid_builds() * 2, fresh.grid_builds());
   }
-  EXPECT_GT(rebuilt, 100u);
-  EXPECT_LT(reused.grid_builds() * 2, fresh.grid_builds());
 }
 
 TEST(NeighbourList, RemapAfterDivisionAndRemoval) {

@@ -26,4 +26,19 @@ inline std::vector<ContactBody> random_bodies(std::mt19937_64& rng, int n, doubl
   return out;
 }
 
+// The same with every axis within max_tilt of the z axis (either direction), as in the aligned
+// channel, where the neighbour grid's cells are narrow across the rods.
+inline std::vector<ContactBody> aligned_bodies(std::mt19937_64& rng, int n, double half_width,
+                                               double half_length, double max_tilt) {
+  std::uniform_real_distribution<double> tilt(-max_tilt, max_tilt);
+  std::bernoulli_distribution flip(0.5);
+  std::vector<ContactBody> out = random_bodies(rng, n, half_width, half_length);
+  for (ContactBody& b : out) {
+    const double th = 0.5 * M_PI + tilt(rng) + (flip(rng) ? M_PI : 0.0);
+    b.ux = std::cos(th);
+    b.uz = std::sin(th);
+  }
+  return out;
+}
+
 }  // namespace rods::testing
