@@ -42,10 +42,11 @@ kEngineDefaultDt = 2.0e-4  # what rodd takes for a run whose params leave dt out
 # 8856766: 300-time-unit runs of the full channel two at a time on the 2-core VM, 5.9×10⁶ at
 # ℓ0 = 4 and 6.4×10⁶ at ℓ0 = 2; 6.9–7.0×10⁶ at dt = 2×10⁻⁴, where a step moves the rods half as
 # far and rebuilds fewer lists) with the engine's neighbour skin of 0.5 d; ×1.05 with the
-# study's kStudySkin, and ×1.04 since 35aaaa7's tangential shortcut (the same runs to t = 60:
-# 10.84–10.91 s against 11.28–11.34 s): ~6.5×10⁶.
+# study's kStudySkin, ×1.04 since 35aaaa7's tangential shortcut (the same runs to t = 60:
+# 10.84–10.91 s against 11.28–11.34 s) and ×1.05 since the neighbour grid's cells follow the
+# rods (10.32–10.41 s): ~6.8×10⁶.
 kAreaPerRodOverEll0 = 1.36
-kRodStepsPerSecond = 6.5e6
+kRodStepsPerSecond = 6.8e6
 # The study's Verlet-list skin [d] (performance only: the same bits at any skin). At kStudyDt a
 # step moves the rods twice as far as at the engine's default dt, and the default skin of 0.5 d
 # rebuilds lists more often than pays: rodd --batch to t = 60 of the default channel at
