@@ -30,7 +30,7 @@ namespace {
 std::size_t rod_axes(const double* theta, std::size_t n, double* ux, double* uz, std::size_t stride) {
   std::size_t beyond = 0;
   auto count_beyond = [&](double t) {
-    if (!(t <= kAxisPolynomialBound && t >= -kAxisPolynomialBound)) beyond += 1;
+    if (!axis_polynomial_holds(t)) beyond += 1;
   };
   std::size_t i = 0;
   for (; i + W <= n; i += W) {

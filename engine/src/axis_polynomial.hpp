@@ -28,6 +28,11 @@ namespace {
 
 constexpr double kAxisPolynomialBound = 1.0e6;  // [rad]; |k| < 6.4×10⁵ < 2²³
 
+// Whether θ is within the bound (false for NaN and ±∞): elsewhere the callers take the C library.
+inline bool axis_polynomial_holds(double theta) {
+  return theta <= kAxisPolynomialBound && theta >= -kAxisPolynomialBound;
+}
+
 // The bits of a double (or of each lane) and back.
 inline std::uint64_t axis_bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 inline double axis_real(std::uint64_t b) { return std::bit_cast<double>(b); }

@@ -8,16 +8,9 @@
 #include "rods/simd.hpp"
 
 namespace rods {
-namespace {
-
-bool polynomial_holds(double theta) {
-  return theta <= kAxisPolynomialBound && theta >= -kAxisPolynomialBound;
-}
-
-}  // namespace
 
 Vec2 rod_axis(double theta) {
-  if (!polynomial_holds(theta)) return {std::cos(theta), std::sin(theta)};
+  if (!axis_polynomial_holds(theta)) return {std::cos(theta), std::sin(theta)};
   Vec2 u;
   axis_polynomial<double, std::uint64_t>(theta, u.x, u.z);
   return u;
@@ -38,9 +31,10 @@ void fill_rod_axes(const double* theta, std::size_t n, double* ux, double* uz, s
   }
   if (beyond == 0) return;
   for (std::size_t i = 0; i < n; ++i) {
-    if (polynomial_holds(theta[i])) continue;
-    ux[i * stride] = std::cos(theta[i]);
-    uz[i * stride] = std::sin(theta[i]);
+    if (axis_polynomial_holds(theta[i])) continue;
+    const Vec2 u = rod_axis(theta[i]);  // the C library's values there
+    ux[i * stride] = u.x;
+    uz[i * stride] = u.z;
   }
 }
 

@@ -13,7 +13,8 @@ namespace {
 
 // The defaults' resolution (MODEL.md §6): dt = 2×10⁻⁴ gives ≥ 40 steps per contact at
 // k_n = 2×10⁶ and a = 1.
-constexpr double kReferenceContactTime = 40 * 2e-4;  // [time]
+constexpr double kReferenceSteps = 40;
+constexpr double kReferenceContactTime = kReferenceSteps * 2e-4;  // [time]
 constexpr double kReferenceStiffness = 2e6;           // [mass/(d^0.5 time²)]
 
 }  // namespace
@@ -32,7 +33,7 @@ double steps_per_contact(const Params& p) {
 std::string time_step_advice(const Params& p) {
   const double steps = steps_per_contact(p);
   if (!(steps < kAdvisedStepsPerContact)) return {};
-  const double advised = p.dt * steps / 40.0;  // the defaults' 40 steps per contact
+  const double advised = p.dt * steps / kReferenceSteps;  // the defaults' resolution
   std::ostringstream msg;
   msg << "dt = " << p.dt << " resolves a rod contact in about " << std::lround(steps)
       << " steps (estimated for k_n = " << p.k_n;
